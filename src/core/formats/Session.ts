@@ -1,0 +1,78 @@
+// The design as CONTRACT.md's session file describes it, once parsed and validated.
+// Colours are linear RGB target radiance (CONVENTIONS.md); vectors are plain tuples.
+
+export type Vec3 = [number, number, number];
+export type Quaternion = [number, number, number, number]; // [x, y, z, w], three.js order
+
+export interface SurfacePoint {
+  /** Triangle index in the file's face order. */
+  face: number;
+  /** Barycentric weights of the triangle's three vertices (sum 1). */
+  bary: Vec3;
+}
+
+export interface Stroke {
+  id: string;
+  kind: 'diffuse' | 'specular';
+  /** Target outgoing radiance, linear RGB, unbounded. */
+  color: Vec3;
+  /** Painted vertices named directly … */
+  vertices?: number[];
+  /** … or a surface path with a brush radius in model units. */
+  path?: SurfacePoint[];
+  radius?: number;
+  /** Specular strokes: the eye position they were painted from. */
+  eye?: Vec3;
+  /** Lighting rotation current when the stroke was painted (default identity). */
+  rotation?: Quaternion;
+  /** Fields this version does not know, written back unchanged. */
+  extra?: Record<string, unknown>;
+}
+
+export interface Material {
+  albedo: Vec3;
+  specular: Vec3;
+  shininess: number;
+  extra?: Record<string, unknown>;
+}
+
+export interface TransferSettings {
+  shadows: boolean;
+  samples: number;
+  bounces: number;
+  extra?: Record<string, unknown>;
+}
+
+export interface SolverSettings {
+  /** Largest number of SH bands allowed (1…8). */
+  bands: number;
+  nonNegative: boolean;
+  adaptive: boolean;
+  extra?: Record<string, unknown>;
+}
+
+export interface Session {
+  /** Path relative to the session file, or "builtin:NAME". */
+  mesh: string;
+  material: Material;
+  transfer: TransferSettings;
+  solver: SolverSettings;
+  rotation: Quaternion;
+  strokes: Stroke[];
+  /** Top-level fields this version does not know, written back unchanged. */
+  extra?: Record<string, unknown>;
+}
+
+export const SESSION_FORMAT = 'illumination-brush-session';
+export const SESSION_VERSION = 1;
+
+export function defaultSession(mesh = 'builtin:bunny'): Session {
+  return {
+    mesh,
+    material: { albedo: [0.8, 0.8, 0.8], specular: [0.5, 0.5, 0.5], shininess: 20 },
+    transfer: { shadows: true, samples: 1024, bounces: 0 },
+    solver: { bands: 3, nonNegative: true, adaptive: true },
+    rotation: [0, 0, 0, 1],
+    strokes: [],
+  };
+}
