@@ -1,0 +1,10 @@
+/** A mesh file that cannot be used; the message names the file and what is wrong with it. */
+export class MeshError extends Error {
+  constructor(
+    readonly fileName: string,
+    readonly reason: string,
+  ) {
+    super(`${fileName}: ${reason}`);
+    this.name = 'MeshError';
+  }
+}
