@@ -1,0 +1,125 @@
+// A uniform hash grid over the mesh's surface vertices, for "which vertices lie within r of this
+// segment" queries while painting. Vertices that no face uses (zero normal) are not on the
+// surface and are left out, so a brush can never paint them.
+
+import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
+
+export class VertexGrid {
+  readonly cellSize: number;
+  private readonly origin: Float64Array;
+  private readonly dims: Int32Array;
+  /** cellStart[c] … cellStart[c + 1] index `cellVertices` for cell c (CSR layout). */
+  private readonly cellStart: Uint32Array;
+  private readonly cellVertices: Uint32Array;
+
+  /** `cellSize` defaults to about two surface vertices per occupied cell. */
+  constructor(
+    private readonly mesh: TriangleMesh,
+    cellSize?: number,
+  ) {
+    const { positions, normals } = mesh;
+    const count = positions.length / 3;
+    const lo = [Infinity, Infinity, Infinity];
+    const hi = [-Infinity, -Infinity, -Infinity];
+    let surfaceCount = 0;
+    for (let v = 0; v < count; v++) {
+      if (!isSurfaceVertex(normals, v)) continue;
+      surfaceCount++;
+      for (let k = 0; k < 3; k++) {
+        lo[k] = Math.min(lo[k], positions[3 * v + k]);
+        hi[k] = Math.max(hi[k], positions[3 * v + k]);
+      }
+    }
+    if (surfaceCount === 0) for (let k = 0; k < 3; k++) (lo[k] = 0), (hi[k] = 0);
+    const diagonal = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) || 1;
+    // A surface's vertex count grows with the square of its resolution, so ~2 vertices per
+    // occupied cell means cells of diagonal / √(V/2).
+    this.cellSize = cellSize ?? diagonal / Math.max(1, Math.sqrt(surfaceCount / 2));
+    this.origin = new Float64Array(lo);
+    this.dims = new Int32Array(3);
+    for (let k = 0; k < 3; k++) this.dims[k] = Math.max(1, Math.ceil((hi[k] - lo[k]) / this.cellSize) + 1);
+    const cellCount = this.dims[0] * this.dims[1] * this.dims[2];
+    const cellOf = new Uint32Array(count);
+    const counts = new Uint32Array(cellCount + 1);
+    for (let v = 0; v < count; v++) {
+      if (!isSurfaceVertex(normals, v)) continue;
+      cellOf[v] = this.cellIndex(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+      counts[cellOf[v] + 1]++;
+    }
+    for (let c = 0; c < cellCount; c++) counts[c + 1] += counts[c];
+    this.cellStart = counts.slice();
+    this.cellVertices = new Uint32Array(surfaceCount);
+    const fill = counts; // reuse as running offsets
+    for (let v = 0; v < count; v++) {
+      if (!isSurfaceVertex(normals, v)) continue;
+      this.cellVertices[fill[cellOf[v]]++] = v;
+    }
+  }
+
+  private axisCell(value: number, k: number): number {
+    const c = Math.floor((value - this.origin[k]) / this.cellSize);
+    return Math.min(this.dims[k] - 1, Math.max(0, c));
+  }
+
+  private cellIndex(x: number, y: number, z: number): number {
+    return (this.axisCell(z, 2) * this.dims[1] + this.axisCell(y, 1)) * this.dims[0] + this.axisCell(x, 0);
+  }
+
+  /**
+   * Calls visit(v, distance) for every surface vertex within `radius` of segment a–b
+   * (a point when a = b). Euclidean distance in model units.
+   */
+  forEachNearSegment(a: ArrayLike<number>, b: ArrayLike<number>, radius: number, visit: (vertex: number, distance: number) => void): void {
+    const { positions } = this.mesh;
+    const lo = [0, 0, 0];
+    const hi = [0, 0, 0];
+    for (let k = 0; k < 3; k++) {
+      lo[k] = this.axisCell(Math.min(a[k], b[k]) - radius, k);
+      hi[k] = this.axisCell(Math.max(a[k], b[k]) + radius, k);
+    }
+    const abx = b[0] - a[0], aby = b[1] - a[1], abz = b[2] - a[2];
+    const abLenSq = abx * abx + aby * aby + abz * abz;
+    const radiusSq = radius * radius;
+    for (let z = lo[2]; z <= hi[2]; z++) {
+      for (let y = lo[1]; y <= hi[1]; y++) {
+        const rowBase = (z * this.dims[1] + y) * this.dims[0];
+        for (let x = lo[0]; x <= hi[0]; x++) {
+          const cell = rowBase + x;
+          for (let p = this.cellStart[cell]; p < this.cellStart[cell + 1]; p++) {
+            const v = this.cellVertices[p];
+            const px = positions[3 * v] - a[0], py = positions[3 * v + 1] - a[1], pz = positions[3 * v + 2] - a[2];
+            // Closest point on the segment: a + t·(b − a), t clamped to [0, 1].
+            let t = abLenSq > 0 ? (px * abx + py * aby + pz * abz) / abLenSq : 0;
+            t = t < 0 ? 0 : t > 1 ? 1 : t;
+            const dx = px - t * abx, dy = py - t * aby, dz = pz - t * abz;
+            const dSq = dx * dx + dy * dy + dz * dz;
+            if (dSq <= radiusSq) visit(v, Math.sqrt(dSq));
+          }
+        }
+      }
+    }
+  }
+}
+
+export function isSurfaceVertex(normals: Float32Array, v: number): boolean {
+  return normals[3 * v] !== 0 || normals[3 * v + 1] !== 0 || normals[3 * v + 2] !== 0;
+}
+
+/**
+ * Grids of doubling cell size, made on demand, so that a query of any radius visits a few cells
+ * per axis instead of thousands (a wide brush on a fine mesh) or thousands of vertices per cell.
+ */
+export class VertexGridLevels {
+  private readonly levels: VertexGrid[] = [];
+
+  constructor(private readonly mesh: TriangleMesh) {
+    this.levels.push(new VertexGrid(mesh));
+  }
+
+  forRadius(radius: number): VertexGrid {
+    const base = this.levels[0].cellSize;
+    const level = Math.max(0, Math.ceil(Math.log2(Math.max(radius, 1e-30) / base)));
+    while (this.levels.length <= level) this.levels.push(new VertexGrid(this.mesh, base * 2 ** this.levels.length));
+    return this.levels[level];
+  }
+}
