@@ -1,0 +1,19 @@
+// `npm run bench`: every benchmark of the project, one after another, printing figures and
+// ratios to their targets. Numbers depend on the machine; the machine is printed first.
+import os from 'node:os';
+import { prtBench } from './prt.ts';
+import { solveBench } from './solve.ts';
+
+const log = (line: string) => console.log(line);
+log(`# Illumination Brush benchmarks — ${new Date().toISOString()}`);
+log(`# ${os.cpus()[0]?.model ?? 'unknown CPU'} × ${os.availableParallelism()}, ${(os.totalmem() / 2 ** 30).toFixed(0)} GiB, Node ${process.version}`);
+const only = process.argv[2];
+const benches: [string, (log: (line: string) => void) => Promise<void>][] = [
+  ['solve', solveBench],
+  ['prt', prtBench],
+];
+for (const [name, bench] of benches) {
+  if (only && only !== name) continue;
+  log(`\n## ${name}`);
+  await bench(log);
+}

@@ -1,0 +1,171 @@
+// The diffuse half of a design: strokes → painted targets → normal equations → non-negative SH
+// lighting (paper §4.1). The app and the command line both drive this one class, so what the
+// viewport shows and what `illumbrush solve` writes are the same numbers.
+//
+// Frames (CONTRACT.md): the solve finds C, the lighting in the design's own frame; what is shown
+// and exported is the session rotation applied to it, R(q) C. A stroke painted while the rotation
+// was q_s saw R(q_s) C, so its rows constrain T · M(q_s) C, i.e. the row (M(q_s))ᵀ T.
+
+import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
+import type { Quaternion, SolverSettings, Stroke, Vec3 } from '../formats/Session.ts';
+import { NormalEquations } from '../solve/NormalEquations.ts';
+import { LightingSolver } from '../solve/LightingSolver.ts';
+import { StrokeAssignment } from '../strokes/StrokeAssignment.ts';
+import { targetsOf, type PaintTargets } from '../strokes/paintTargets.ts';
+import type { DesignLighting } from './DesignLighting.ts';
+import { defaultLighting } from './shading.ts';
+import { rotateLighting, shRotation, isIdentityRotation } from './lightingRotation.ts';
+
+export class DiffuseDesign {
+  private strokes: Stroke[] = [];
+  private readonly assignment: StrokeAssignment;
+  private readonly equations: NormalEquations;
+  private readonly solver = new LightingSolver();
+  private readonly stride: number;
+  /** Per stroke: (M(q_s))ᵀ as n×n row-major, or null for the identity. */
+  private frames: (Float64Array | null)[] = [];
+  private readonly rotatedRow: Float64Array;
+  private albedo: Vec3;
+
+  constructor(
+    readonly mesh: TriangleMesh,
+    readonly transfer: Float32Array,
+    readonly transferBands: number,
+    albedo: Vec3,
+  ) {
+    this.stride = transferBands * transferBands;
+    const vertexTotal = mesh.positions.length / 3;
+    if (transfer.length !== vertexTotal * this.stride) {
+      throw new Error(`design: transfer has ${transfer.length} values, expected ${vertexTotal} vertices × ${this.stride}`);
+    }
+    this.assignment = new StrokeAssignment(mesh);
+    this.equations = new NormalEquations(this.stride);
+    this.rotatedRow = new Float64Array(this.stride);
+    this.albedo = [...albedo];
+  }
+
+  get paintedVertexCount(): number {
+    return this.equations.rows;
+  }
+
+  /** The painted vertices with their targets, in vertex order. */
+  targets(): PaintTargets {
+    return targetsOf(this.assignment.owner, this.strokes);
+  }
+
+  /** Replaces every stroke: rebuilds the assignment and the normal equations from scratch. */
+  setStrokes(strokes: readonly Stroke[]): void {
+    this.strokes = [...strokes];
+    this.frames = this.strokes.map((s) => this.frameOf(s));
+    this.assignment.clear();
+    this.equations.clear();
+    this.strokes.forEach((stroke, index) => {
+      if (stroke.kind === 'diffuse') this.assignment.claim(index, stroke);
+    });
+    const owner = this.assignment.owner;
+    for (let v = 0; v < owner.length; v++) if (owner[v] >= 0) this.row(v, owner[v], +1);
+  }
+
+  /**
+   * While a stroke is being drawn: `stroke` is the newest stroke (a new id is appended). When only
+   * its path grew, only the new segments are visited and the normal equations change by the
+   * vertices that changed hands; anything else falls back to a rebuild.
+   */
+  updateLastStroke(stroke: Stroke): void {
+    const last = this.strokes.length - 1;
+    const previous = last >= 0 ? this.strokes[last] : undefined;
+    if (!previous || previous.id !== stroke.id) {
+      this.strokes.push(stroke);
+      this.frames.push(this.frameOf(stroke));
+      if (stroke.kind === 'diffuse') this.claimIncrementally(this.strokes.length - 1, stroke, 0);
+      return;
+    }
+    this.strokes[last] = stroke;
+    if (grewAlongPath(previous, stroke)) {
+      this.claimIncrementally(last, stroke, previous.path!.length);
+    } else {
+      this.setStrokes(this.strokes);
+    }
+  }
+
+  setAlbedo(albedo: Vec3): void {
+    if (albedo.every((a, c) => a === this.albedo[c])) return;
+    this.albedo = [...albedo];
+    this.setStrokes(this.strokes); // targets are radiance / albedo
+  }
+
+  /** The lighting that best makes the painted colours, shown with the session rotation applied. */
+  solve(settings: SolverSettings, rotation: Quaternion): DesignLighting {
+    let lighting: DesignLighting;
+    if (this.equations.rows === 0) {
+      lighting = defaultLighting();
+    } else {
+      const result = this.solver.solve(this.equations, {
+        maxBands: Math.min(settings.bands, this.transferBands),
+        nonNegative: settings.nonNegative,
+        adaptive: settings.adaptive,
+      });
+      lighting = { bands: result.bands, coefficients: result.coefficients };
+    }
+    return isIdentityRotation(rotation) ? lighting : rotateLighting(lighting, rotation);
+  }
+
+  private claimIncrementally(index: number, stroke: Stroke, fromPoint: number): void {
+    this.assignment.claim(index, stroke, (v, previousOwner) => {
+      if (previousOwner >= 0) this.row(v, previousOwner, -1);
+      this.row(v, index, +1);
+    }, fromPoint);
+  }
+
+  private frameOf(stroke: Stroke): Float64Array | null {
+    if (!stroke.rotation || isIdentityRotation(stroke.rotation)) return null;
+    const m = shRotation(this.transferBands, stroke.rotation);
+    const n = this.stride;
+    const transposed = new Float64Array(n * n);
+    for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) transposed[j * n + i] = m[i * n + j];
+    return transposed;
+  }
+
+  /** Adds (sign +1) or removes (−1) vertex v's row with stroke `index`'s target. */
+  private row(v: number, index: number, sign: 1 | -1): void {
+    const color = this.strokes[index].color;
+    // Targets for Σ Tᵢ cᵢ: the painted radiance divided by albedo; a black channel asks nothing.
+    const r = this.albedo[0] > 0 ? color[0] / this.albedo[0] : 0;
+    const g = this.albedo[1] > 0 ? color[1] / this.albedo[1] : 0;
+    const b = this.albedo[2] > 0 ? color[2] / this.albedo[2] : 0;
+    const frame = this.frames[index];
+    let row: ArrayLike<number> = this.transfer;
+    let offset = v * this.stride;
+    if (frame) {
+      const n = this.stride;
+      for (let i = 0; i < n; i++) {
+        let s = 0;
+        for (let j = 0; j < n; j++) s += frame[i * n + j] * this.transfer[offset + j];
+        this.rotatedRow[i] = s;
+      }
+      row = this.rotatedRow;
+      offset = 0;
+    }
+    if (sign > 0) this.equations.add(row, offset, r, g, b);
+    else this.equations.remove(row, offset, r, g, b);
+  }
+}
+
+function grewAlongPath(previous: Stroke, next: Stroke): boolean {
+  const before = previous.path;
+  const after = next.path;
+  if (!before || !after || previous.vertices || next.vertices) return false;
+  if (previous.kind !== next.kind || previous.radius !== next.radius) return false;
+  if (previous.color.some((c, k) => c !== next.color[k])) return false;
+  if (!sameRotation(previous.rotation, next.rotation)) return false;
+  if (after.length < before.length) return false;
+  // The app appends to the same array or copies it; checking the old end point is enough to
+  // tell an extension from an edit.
+  const k = before.length - 1;
+  return k < 0 || (after[k].face === before[k].face && after[k].bary.every((w, i) => w === before[k].bary[i]));
+}
+
+function sameRotation(a?: Quaternion, b?: Quaternion): boolean {
+  if (!a || !b) return (!a || isIdentityRotation(a)) && (!b || isIdentityRotation(b));
+  return a.every((x, i) => x === b[i]);
+}
