@@ -1,0 +1,5 @@
+// Entry point of `bin/illumbrush`.
+
+import { runCli } from './runCli.ts';
+
+process.exitCode = await runCli(process.argv.slice(2));

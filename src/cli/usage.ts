@@ -1,0 +1,26 @@
+// The command line's help text (CONTRACT.md, "Command line").
+
+export const USAGE = `Usage:
+  illumbrush solve SESSION --out DIR [--width W]
+  illumbrush shade SESSION --eye X,Y,Z --out FILE.json
+  illumbrush --help
+
+Commands:
+  solve   Solve the session's painted strokes for the SH environment light and write into DIR:
+            lighting.json    SH coefficients of the designed lighting (rotation applied)
+            radiance.json    each vertex's diffuse outgoing radiance under it
+            environment.hdr  the whole environment as a lat-long Radiance HDR, W × W/2
+            diffuse.hdr      its diffuse part
+            specular.hdr     its specular part
+  shade   Write each vertex's outgoing radiance towards the eye position X,Y,Z as JSON.
+
+Options:
+  --out DIR | FILE.json  where to write (directories are created)
+  --width W              width of the lat-long images, an even number (default 512)
+  --eye X,Y,Z            eye position in model coordinates (shade)
+  -h, --help             show this text
+
+SESSION is an illumination-brush session file (*.ibsession.json). Its "mesh" is a path
+relative to the session file (OBJ, PLY, STL, glTF, GLB) or "builtin:bunny".
+Exit status: 0 success, 2 bad input (one line on stderr says what), 1 anything else.
+`;

@@ -1,0 +1,261 @@
+// Radiance HDR (RGBE) images, as CONVENTIONS.md fixes them: `#?RADIANCE`,
+// `FORMAT=32-bit_rle_rgbe`, a blank line, `-Y H +X W`, rows top to bottom.
+//
+// Pixel encoding (G. Ward, "Real Pixels", Graphics Gems II, 1991; rgbe.c by B. Walter): the three
+// channels share one exponent e chosen so that the brightest channel v satisfies
+// 128 ≤ v·2^(136−e) < 256; each channel is stored as the 8-bit mantissa m = channel·2^(136−e).
+// Decoding is m·2^(e−136) (rgbe.c's rgbe2float: channels in [0, 1] map back into [0, 1]).
+// We round the mantissas to nearest instead of truncating, bumping the exponent when the
+// brightest channel rounds up to 256, so every channel comes back within
+// max(r, g, b)/255.5 of its value (relative error ≤ 1/255.5 for the brightest channel).
+// Scanlines of width 8…32767 are written run-length encoded in the "new" format (per-channel
+// runs); other widths are written flat. The reader also takes old-style RLE and flat files.
+
+const MIN_RLE_WIDTH = 8;
+const MAX_RLE_WIDTH = 0x7fff;
+const MIN_RUN = 4; // shorter runs are cheaper as literals (rgbe.c's MINRUNLENGTH)
+
+export interface RGBEImage {
+  width: number;
+  height: number;
+  /** Linear RGB, 3 floats per pixel, row 0 = top of the image. */
+  data: Float32Array;
+}
+
+/** One pixel's RGBE bytes; negative and NaN channels are written as 0, +∞ as the largest value. */
+export function floatToRGBE(r: number, g: number, b: number, out: Uint8Array, offset: number): void {
+  r = r > 0 ? r : 0; // NaN > 0 is false
+  g = g > 0 ? g : 0;
+  b = b > 0 ? b : 0;
+  const v = Math.max(r, g, b);
+  if (!(v > 0)) {
+    out[offset] = out[offset + 1] = out[offset + 2] = out[offset + 3] = 0;
+    return;
+  }
+  // e = frexp exponent: v = f·2^e with f in [0.5, 1).
+  let e = v === Infinity ? 128 : Math.floor(Math.log2(v)) + 1;
+  if (v / 2 ** e >= 1) e++;
+  else if (v / 2 ** e < 0.5) e--;
+  if (e > 127) {
+    e = 127; // beyond RGBE's range: clamp to the largest representable value
+    r = Math.min(r, 255 * 2 ** (127 - 8));
+    g = Math.min(g, 255 * 2 ** (127 - 8));
+    b = Math.min(b, 255 * 2 ** (127 - 8));
+  }
+  if (e < -127) e = -127; // the smallest exponent byte (1); mantissas may round to 0
+  let scale = 2 ** (8 - e);
+  if (Math.round(Math.max(r, g, b) * scale) >= 256 && e < 127) {
+    e++;
+    scale /= 2;
+  }
+  const mr = Math.min(255, Math.round(r * scale));
+  const mg = Math.min(255, Math.round(g * scale));
+  const mb = Math.min(255, Math.round(b * scale));
+  if (mr === 0 && mg === 0 && mb === 0) {
+    out[offset] = out[offset + 1] = out[offset + 2] = out[offset + 3] = 0;
+    return;
+  }
+  out[offset] = mr;
+  out[offset + 1] = mg;
+  out[offset + 2] = mb;
+  out[offset + 3] = e + 128;
+}
+
+/** Linear value of one RGBE pixel's channel mantissa m with exponent byte `exponent`. */
+function rgbeScale(exponent: number): number {
+  return exponent === 0 ? 0 : 2 ** (exponent - 136); // 136 = 128 bias + 8 mantissa bits
+}
+
+/** Appends one channel of a scanline, run-length encoded (runs ≥ MIN_RUN, literals ≤ 128). */
+function encodeChannelRLE(channel: Uint8Array, out: number[]): void {
+  const n = channel.length;
+  let cur = 0;
+  while (cur < n) {
+    // Find the next run of at least MIN_RUN equal bytes.
+    let begRun = cur;
+    let runCount = 0;
+    while (runCount < MIN_RUN && begRun < n) {
+      begRun += runCount;
+      runCount = 1;
+      while (begRun + runCount < n && runCount < 127 && channel[begRun] === channel[begRun + runCount]) runCount++;
+    }
+    if (runCount < MIN_RUN) begRun = n; // no run left: the rest is literal
+    // A short run of 2–3 right before the long run is cheaper written as a run too.
+    if (begRun - cur > 1 && begRun - cur < MIN_RUN) {
+      let k = cur + 1;
+      while (channel[k] === channel[cur] && k < begRun) k++;
+      if (k === begRun) {
+        out.push(128 + begRun - cur, channel[cur]);
+        cur = begRun;
+      }
+    }
+    // Literals up to the run.
+    while (cur < begRun) {
+      const count = Math.min(128, begRun - cur);
+      out.push(count);
+      for (let k = 0; k < count; k++) out.push(channel[cur + k]);
+      cur += count;
+    }
+    if (runCount >= MIN_RUN && begRun < n) {
+      out.push(128 + runCount, channel[begRun]);
+      cur = begRun + runCount;
+    }
+  }
+}
+
+export function encodeRGBE(width: number, height: number, rgb: Float32Array | ArrayLike<number>): Uint8Array {
+  if (!Number.isInteger(width) || !Number.isInteger(height) || width < 1 || height < 1) {
+    throw new RangeError(`hdr: image size must be positive integers, got ${width} × ${height}`);
+  }
+  if (rgb.length !== width * height * 3) {
+    throw new RangeError(`hdr: expected ${width * height * 3} floats for ${width} × ${height} RGB, got ${rgb.length}`);
+  }
+  const header = `#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y ${height} +X ${width}\n`;
+  const out: number[] = [];
+  for (let k = 0; k < header.length; k++) out.push(header.charCodeAt(k));
+  const pixel = new Uint8Array(4 * width);
+  const rle = width >= MIN_RLE_WIDTH && width <= MAX_RLE_WIDTH;
+  const channel = new Uint8Array(width);
+  for (let j = 0; j < height; j++) {
+    for (let i = 0; i < width; i++) {
+      const p = 3 * (j * width + i);
+      floatToRGBE(rgb[p], rgb[p + 1], rgb[p + 2], pixel, 4 * i);
+    }
+    if (!rle) {
+      for (let k = 0; k < pixel.length; k++) out.push(pixel[k]);
+      continue;
+    }
+    out.push(2, 2, width >> 8, width & 0xff);
+    for (let c = 0; c < 4; c++) {
+      for (let i = 0; i < width; i++) channel[i] = pixel[4 * i + c];
+      encodeChannelRLE(channel, out);
+    }
+  }
+  return Uint8Array.from(out);
+}
+
+interface Layout {
+  /** Scanline count and length: the first and second axis of the resolution string. */
+  scanlines: number;
+  length: number;
+  /** Maps (scanline s, position k) to the pixel index in our top-down, left-to-right order. */
+  pixelIndex(s: number, k: number): number;
+  width: number;
+  height: number;
+}
+
+/** Parses a resolution string such as "-Y 512 +X 1024" (any of Radiance's eight orientations). */
+function parseResolution(line: string): Layout {
+  const m = /^([-+])([XY])\s+(\d+)\s+([-+])([XY])\s+(\d+)\s*$/.exec(line);
+  if (!m || m[2] === m[5]) throw new Error(`hdr: bad resolution line "${line.slice(0, 40)}"`);
+  const slowSign = m[1], slowAxis = m[2], slowN = Number(m[3]);
+  const fastSign = m[4], fastN = Number(m[6]);
+  if (slowN < 1 || fastN < 1) throw new Error(`hdr: empty image (${line})`);
+  const yFirst = slowAxis === 'Y';
+  const width = yFirst ? fastN : slowN;
+  const height = yFirst ? slowN : fastN;
+  // Image rows run top (row 0) to bottom: "-Y" means the file starts at the top, "+Y" at the bottom;
+  // "+X" runs left to right, "-X" right to left.
+  return {
+    scanlines: slowN,
+    length: fastN,
+    width,
+    height,
+    pixelIndex(s, k) {
+      if (yFirst) {
+        const row = slowSign === '-' ? s : height - 1 - s;
+        const col = fastSign === '+' ? k : width - 1 - k;
+        return row * width + col;
+      }
+      const col = slowSign === '+' ? s : width - 1 - s;
+      const row = fastSign === '-' ? k : height - 1 - k;
+      return row * width + col;
+    },
+  };
+}
+
+export function decodeRGBE(bytes: Uint8Array): RGBEImage {
+  let pos = 0;
+  const readLine = (): string => {
+    let s = '';
+    while (pos < bytes.length && bytes[pos] !== 0x0a) s += String.fromCharCode(bytes[pos++]);
+    if (pos >= bytes.length) throw new Error('hdr: truncated header');
+    pos++; // the newline
+    return s.replace(/\r$/, '');
+  };
+  if (bytes.length < 2 || bytes[0] !== 0x23 || bytes[1] !== 0x3f) throw new Error('hdr: not a Radiance HDR file (no "#?" signature)');
+  readLine(); // "#?RADIANCE", "#?RGBE", …
+  for (;;) {
+    const line = readLine();
+    if (line === '') break;
+    const format = /^FORMAT=(.*)$/.exec(line);
+    if (format && format[1].trim() !== '32-bit_rle_rgbe') throw new Error(`hdr: unsupported pixel format "${format[1].trim()}" (only 32-bit_rle_rgbe)`);
+  }
+  const layout = parseResolution(readLine());
+  const { scanlines, length } = layout;
+  const data = new Float32Array(layout.width * layout.height * 3);
+  const line = new Uint8Array(4 * length); // one scanline, RGBE interleaved
+  const store = (s: number) => {
+    for (let k = 0; k < length; k++) {
+      const scale = rgbeScale(line[4 * k + 3]);
+      const p = 3 * layout.pixelIndex(s, k);
+      data[p] = line[4 * k] * scale;
+      data[p + 1] = line[4 * k + 1] * scale;
+      data[p + 2] = line[4 * k + 2] * scale;
+    }
+  };
+  const truncated = (s: number) => new Error(`hdr: truncated pixel data at scanline ${s} of ${scanlines}`);
+  // Old-style pixels may repeat the previous one, even across scanlines: keep it between calls.
+  let prev = [0, 0, 0, 0];
+  let shift = 0;
+  for (let s = 0; s < scanlines; s++) {
+    const newRLE = length >= MIN_RLE_WIDTH && length <= MAX_RLE_WIDTH && pos + 4 <= bytes.length &&
+      bytes[pos] === 2 && bytes[pos + 1] === 2 && (bytes[pos + 2] & 0x80) === 0;
+    if (newRLE) {
+      const encodedLength = (bytes[pos + 2] << 8) | bytes[pos + 3];
+      if (encodedLength !== length) throw new Error(`hdr: scanline ${s} says width ${encodedLength}, the header ${length}`);
+      pos += 4;
+      for (let c = 0; c < 4; c++) {
+        let k = 0;
+        while (k < length) {
+          if (pos >= bytes.length) throw truncated(s);
+          let count = bytes[pos++];
+          if (count > 128) {
+            count -= 128;
+            if (k + count > length || pos >= bytes.length) throw new Error(`hdr: bad run length in scanline ${s}`);
+            const value = bytes[pos++];
+            for (let t = 0; t < count; t++) line[4 * (k + t) + c] = value;
+          } else {
+            if (count === 0 || k + count > length) throw new Error(`hdr: bad run length in scanline ${s}`);
+            if (pos + count > bytes.length) throw truncated(s);
+            for (let t = 0; t < count; t++) line[4 * (k + t) + c] = bytes[pos++];
+          }
+          k += count;
+        }
+      }
+      shift = 0;
+    } else {
+      // Flat pixels, with old-style runs: (1, 1, 1, n) repeats the previous pixel n << shift times.
+      let k = 0;
+      while (k < length) {
+        if (pos + 4 > bytes.length) throw truncated(s);
+        const r = bytes[pos], g = bytes[pos + 1], b = bytes[pos + 2], e = bytes[pos + 3];
+        pos += 4;
+        if (r === 1 && g === 1 && b === 1) {
+          const repeat = e << shift;
+          if (k + repeat > length) throw new Error(`hdr: bad old-style run in scanline ${s}`);
+          for (let t = 0; t < repeat; t++) line.set(prev, 4 * (k + t));
+          k += repeat;
+          shift += 8;
+        } else {
+          prev = [r, g, b, e];
+          line.set(prev, 4 * k);
+          k++;
+          shift = 0;
+        }
+      }
+    }
+    store(s);
+  }
+  return { width: layout.width, height: layout.height, data };
+}

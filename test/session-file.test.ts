@@ -1,0 +1,241 @@
+// Session files (CONTRACT.md): parse/serialize round trips, defaults, unknown fields kept at every
+// level, and one SessionError per kind of bad field naming the file and the field path.
+
+import { describe, expect, it } from 'vitest';
+import fc from 'fast-check';
+import { checkSessionAgainstMesh, parseSession, serializeSession, SessionError } from '../src/core/formats/sessionFile.ts';
+import { defaultSession, type Session, type Stroke } from '../src/core/formats/Session.ts';
+import { planeGrid } from '../src/core/mesh/primitives.ts';
+
+const CONTRACT_EXAMPLE = `{
+  "format": "illumination-brush-session",
+  "version": 1,
+  "mesh": "bunny.obj",
+  "material": { "albedo": [0.8, 0.8, 0.8], "specular": [0.5, 0.5, 0.5], "shininess": 20 },
+  "transfer": { "shadows": true, "samples": 1024, "bounces": 0 },
+  "solver": { "bands": 3, "nonNegative": true, "adaptive": true },
+  "rotation": [0, 0, 0, 1],
+  "strokes": [
+    { "id": "a", "kind": "diffuse", "color": [1.0, 0.6, 0.2], "vertices": [12, 13, 40] },
+    { "id": "b", "kind": "diffuse", "color": [0.1, 0.2, 0.9],
+      "path": [ { "face": 120, "bary": [0.2, 0.3, 0.5] }, { "face": 121, "bary": [0.6, 0.2, 0.2] } ],
+      "radius": 0.01 },
+    { "id": "c", "kind": "specular", "color": [2.0, 2.0, 2.0], "eye": [0, 0.1, 0.4],
+      "vertices": [300, 301] }
+  ]
+}`;
+
+const HEAD = { format: 'illumination-brush-session', version: 1, mesh: 'm.obj' };
+const FILE = 's.ibsession.json';
+
+function sessionError(json: unknown): SessionError {
+  const text = typeof json === 'string' ? json : JSON.stringify(json);
+  try {
+    parseSession(text, FILE);
+  } catch (err) {
+    expect(err).toBeInstanceOf(SessionError);
+    return err as SessionError;
+  }
+  throw new Error(`expected ${text.slice(0, 80)} to be rejected`);
+}
+
+describe('parseSession', () => {
+  it('reads the CONTRACT.md example field by field', () => {
+    const s = parseSession(CONTRACT_EXAMPLE, FILE);
+    expect(s.mesh).toBe('bunny.obj');
+    expect(s.material).toEqual({ albedo: [0.8, 0.8, 0.8], specular: [0.5, 0.5, 0.5], shininess: 20 });
+    expect(s.transfer).toEqual({ shadows: true, samples: 1024, bounces: 0 });
+    expect(s.solver).toEqual({ bands: 3, nonNegative: true, adaptive: true });
+    expect(s.rotation).toEqual([0, 0, 0, 1]);
+    expect(s.strokes.map((k) => k.id)).toEqual(['a', 'b', 'c']);
+    expect(s.strokes[0]).toStrictEqual({ id: 'a', kind: 'diffuse', color: [1, 0.6, 0.2], vertices: [12, 13, 40] });
+    expect(s.strokes[1].path).toStrictEqual([{ face: 120, bary: [0.2, 0.3, 0.5] }, { face: 121, bary: [0.6, 0.2, 0.2] }]);
+    expect(s.strokes[1].radius).toBe(0.01);
+    expect(s.strokes[2].eye).toEqual([0, 0.1, 0.4]);
+    expect(s.extra).toBeUndefined();
+  });
+
+  it('fills every missing optional field with the CONTRACT.md defaults', () => {
+    expect(parseSession(JSON.stringify(HEAD), FILE)).toStrictEqual(defaultSession('m.obj'));
+    const partial = parseSession(JSON.stringify({ ...HEAD, material: { shininess: 50 }, transfer: { samples: 16 }, solver: { bands: 5 } }), FILE);
+    const d = defaultSession('m.obj');
+    expect(partial.material).toStrictEqual({ ...d.material, shininess: 50 });
+    expect(partial.transfer).toStrictEqual({ ...d.transfer, samples: 16 });
+    expect(partial.solver).toStrictEqual({ ...d.solver, bands: 5 });
+  });
+
+  it('normalises rotations', () => {
+    expect(parseSession(JSON.stringify({ ...HEAD, rotation: [0, 0, 0, 2] }), FILE).rotation).toEqual([0, 0, 0, 1]);
+    expect(parseSession(JSON.stringify({ ...HEAD, rotation: [1, 1, 1, 1] }), FILE).rotation).toEqual([0.5, 0.5, 0.5, 0.5]);
+    const stroke = { id: 'r', kind: 'diffuse', color: [1, 1, 1], vertices: [0], rotation: [0, 3, 0, 4] };
+    expect(parseSession(JSON.stringify({ ...HEAD, strokes: [stroke] }), FILE).strokes[0].rotation).toEqual([0, 0.6, 0, 0.8]);
+  });
+});
+
+describe('unknown fields', () => {
+  const withUnknowns = {
+    format: 'illumination-brush-session', version: 1, mesh: 'builtin:bunny',
+    app: { camera: { position: [1, 2, 3] }, exposure: -1 },
+    material: { albedo: [0.5, 0.5, 0.5], roughness: 0.3 },
+    transfer: { samples: 8, cache: 'on' },
+    solver: { bands: 2, regularization: 1e-3 },
+    strokes: [
+      { id: 'p', kind: 'diffuse', color: [1, 0, 0], path: [{ face: 3, bary: [1, 0, 0], pressure: 0.7 }], radius: 0.1, createdAt: '2006-01-01', tags: ['x'] },
+    ],
+    zz_last: null,
+  };
+
+  it('are kept in extra on load and written back on save', () => {
+    const s = parseSession(JSON.stringify(withUnknowns), FILE);
+    expect(s.extra).toEqual({ app: withUnknowns.app, zz_last: null });
+    expect(s.material.extra).toEqual({ roughness: 0.3 });
+    expect(s.transfer.extra).toEqual({ cache: 'on' });
+    expect(s.solver.extra).toEqual({ regularization: 1e-3 });
+    expect(s.strokes[0].extra).toEqual({ createdAt: '2006-01-01', tags: ['x'] });
+    const written = JSON.parse(serializeSession(s));
+    expect(written.app).toEqual(withUnknowns.app);
+    expect(written.zz_last).toBeNull();
+    expect(written.material.roughness).toBe(0.3);
+    expect(written.transfer.cache).toBe('on');
+    expect(written.solver.regularization).toBe(1e-3);
+    expect(written.strokes[0].createdAt).toBe('2006-01-01');
+    expect(written.strokes[0].tags).toEqual(['x']);
+    expect(written.strokes[0].path[0].pressure).toBe(0.7);
+    expect(parseSession(serializeSession(s), FILE)).toStrictEqual(s);
+  });
+});
+
+describe('serializeSession', () => {
+  it('writes format and version first, every field, and parses back to the same session', () => {
+    const s = parseSession(CONTRACT_EXAMPLE, FILE);
+    const text = serializeSession(s);
+    expect(Object.keys(JSON.parse(text)).slice(0, 2)).toEqual(['format', 'version']);
+    expect(text.startsWith('{\n  "format": "illumination-brush-session",\n  "version": 1,\n')).toBe(true);
+    expect(JSON.parse(text)).toEqual(JSON.parse(CONTRACT_EXAMPLE));
+    expect(parseSession(text, FILE)).toStrictEqual(s);
+  });
+
+  it('round-trips random sessions (fast-check, seed 42)', () => {
+    const num = fc.double({ min: -1e6, max: 1e6, noNaN: true, noDefaultInfinity: true });
+    const nonNeg = fc.double({ min: 0, max: 10, noNaN: true, noDefaultInfinity: true });
+    const vec3 = fc.tuple(num, num, num);
+    const quat = fc.tuple(num, num, num, num).filter((q) => Math.hypot(...q) > 1e-3);
+    const stroke = fc.record({
+      kind: fc.constantFrom('diffuse', 'specular'),
+      color: vec3,
+      form: fc.oneof(
+        fc.record({ vertices: fc.array(fc.nat(100000), { maxLength: 20 }) }),
+        fc.record({ path: fc.array(fc.record({ face: fc.nat(100000), bary: vec3 }), { maxLength: 5 }), radius: fc.double({ min: 1e-6, max: 10, noNaN: true }) }),
+      ),
+      eye: vec3,
+      rotation: fc.option(quat, { nil: undefined }),
+      extra: fc.option(fc.dictionary(fc.constantFrom('note', 'layer', 'by'), fc.jsonValue()), { nil: undefined }),
+    });
+    const arbitrary = fc.record({
+      mesh: fc.string({ minLength: 1, maxLength: 20 }),
+      albedo: fc.tuple(nonNeg, nonNeg, nonNeg),
+      shininess: fc.double({ min: 1e-3, max: 1e4, noNaN: true }),
+      samples: fc.integer({ min: 1, max: 1 << 20 }),
+      shadows: fc.boolean(),
+      bands: fc.integer({ min: 1, max: 8 }),
+      nonNegative: fc.boolean(),
+      rotation: quat,
+      strokes: fc.array(stroke, { maxLength: 4 }),
+    });
+    fc.assert(fc.property(arbitrary, (a) => {
+      const text = JSON.stringify({
+        ...HEAD, mesh: a.mesh, material: { albedo: a.albedo, shininess: a.shininess },
+        transfer: { samples: a.samples, shadows: a.shadows }, solver: { bands: a.bands, nonNegative: a.nonNegative },
+        rotation: a.rotation,
+        strokes: a.strokes.map((s, k) => ({ id: `s${k}`, kind: s.kind, color: s.color, ...s.form, eye: s.eye, rotation: s.rotation, ...s.extra })),
+      });
+      const s: Session = parseSession(text, FILE);
+      expect(parseSession(serializeSession(s), FILE)).toStrictEqual(s);
+      expect(Math.hypot(...s.rotation)).toBeCloseTo(1, 9);
+    }), { seed: 42, numRuns: 200 });
+  });
+});
+
+describe('bad fields → SessionError naming the file and field', () => {
+  const stroke = (over: Partial<Record<keyof Stroke, unknown>>) => ({ id: 'a', kind: 'diffuse', color: [1, 1, 1], vertices: [0], ...over });
+  const noForm = { id: 'a', kind: 'diffuse', color: [1, 1, 1] };
+
+  it('a colour with two numbers gives the message CONTRACT.md tests rely on', () => {
+    expect(sessionError({ ...HEAD, strokes: [stroke({ color: [1, 1] })] }).message).toBe('s.ibsession.json: strokes[0].color: expected 3 numbers, got 2');
+  });
+
+  it.each([
+    ['not JSON', '{ "format": ', '', /not valid JSON/],
+    ['not an object', '[1, 2]', '(top level)', /expected an object/],
+    ['missing format', { version: 1, mesh: 'm.obj' }, 'format', /missing/],
+    ['another format', { ...HEAD, format: 'illumination-brush-lighting' }, 'format', /expected "illumination-brush-session"/],
+    ['missing version', { format: HEAD.format, mesh: 'm.obj' }, 'version', /missing/],
+    ['newer version', { ...HEAD, version: 2 }, 'version', /newer/],
+    ['version as a string', { ...HEAD, version: '1' }, 'version', /expected an integer/],
+    ['missing mesh', { format: HEAD.format, version: 1 }, 'mesh', /missing/],
+    ['mesh not a string', { ...HEAD, mesh: 3 }, 'mesh', /non-empty string/],
+    ['material not an object', { ...HEAD, material: [1] }, 'material', /expected an object/],
+    ['negative albedo', { ...HEAD, material: { albedo: [0.5, -0.1, 0.5] } }, 'material.albedo[1]', /non-negative/],
+    ['albedo of 2 numbers', { ...HEAD, material: { albedo: [0.5, 0.5] } }, 'material.albedo', /expected 3 numbers, got 2/],
+    ['specular not numbers', { ...HEAD, material: { specular: 'white' } }, 'material.specular', /expected 3 numbers/],
+    ['zero shininess', { ...HEAD, material: { shininess: 0 } }, 'material.shininess', /positive/],
+    ['zero samples', { ...HEAD, transfer: { samples: 0 } }, 'transfer.samples', /≥ 1/],
+    ['fractional samples', { ...HEAD, transfer: { samples: 1.5 } }, 'transfer.samples', /integer/],
+    ['shadows not boolean', { ...HEAD, transfer: { shadows: 'yes' } }, 'transfer.shadows', /true or false/],
+    ['negative bounces', { ...HEAD, transfer: { bounces: -1 } }, 'transfer.bounces', /≥ 0/],
+    ['9 bands', { ...HEAD, solver: { bands: 9 } }, 'solver.bands', /from 1 to 8/],
+    ['0 bands', { ...HEAD, solver: { bands: 0 } }, 'solver.bands', /from 1 to 8/],
+    ['nonNegative not boolean', { ...HEAD, solver: { nonNegative: 1 } }, 'solver.nonNegative', /true or false/],
+    ['adaptive null', { ...HEAD, solver: { adaptive: null } }, 'solver.adaptive', /true or false/],
+    ['rotation of 3', { ...HEAD, rotation: [0, 0, 1] }, 'rotation', /expected 4 numbers, got 3/],
+    ['zero rotation', { ...HEAD, rotation: [0, 0, 0, 1e-9] }, 'rotation', /zero length/],
+    ['rotation with a string', { ...HEAD, rotation: [0, 0, 'x', 1] }, 'rotation[2]', /finite number/],
+    ['strokes not an array', { ...HEAD, strokes: {} }, 'strokes', /expected an array/],
+    ['stroke not an object', { ...HEAD, strokes: [7] }, 'strokes[0]', /expected an object/],
+    ['stroke without id', { ...HEAD, strokes: [{ ...stroke({}), id: undefined }] }, 'strokes[0].id', /missing/],
+    ['duplicate ids', { ...HEAD, strokes: [stroke({}), stroke({})] }, 'strokes[1].id', /already the id of strokes\[0\]/],
+    ['unknown kind', { ...HEAD, strokes: [stroke({ kind: 'glossy' })] }, 'strokes[0].kind', /"diffuse" or "specular"/],
+    ['missing color', { ...HEAD, strokes: [{ ...stroke({}), color: undefined }] }, 'strokes[0].color', /missing/],
+    ['color not numbers', { ...HEAD, strokes: [stroke({ color: ['r', 0, 0] })] }, 'strokes[0].color[0]', /finite number/],
+    ['negative vertex', { ...HEAD, strokes: [stroke({ vertices: [1, -1] })] }, 'strokes[0].vertices[1]', /≥ 0/],
+    ['fractional vertex', { ...HEAD, strokes: [stroke({ vertices: [1.5] })] }, 'strokes[0].vertices[0]', /integer/],
+    ['vertices and path', { ...HEAD, strokes: [stroke({ path: [], radius: 1 })] }, 'strokes[0]', /both "vertices" and "path"/],
+    ['neither vertices nor path', { ...HEAD, strokes: [noForm] }, 'strokes[0]', /needs "vertices" or a "path"/],
+    ['path face −1', { ...HEAD, strokes: [{ ...noForm, path: [{ face: -1, bary: [1, 0, 0] }], radius: 1 }] }, 'strokes[0].path[0].face', /≥ 0/],
+    ['bary of 2', { ...HEAD, strokes: [{ ...noForm, path: [{ face: 0, bary: [1, 0] }], radius: 1 }] }, 'strokes[0].path[0].bary', /expected 3 numbers, got 2/],
+    ['path without radius', { ...HEAD, strokes: [{ ...noForm, path: [{ face: 0, bary: [1, 0, 0] }] }] }, 'strokes[0].radius', /missing/],
+    ['zero radius', { ...HEAD, strokes: [{ ...noForm, path: [{ face: 0, bary: [1, 0, 0] }], radius: 0 }] }, 'strokes[0].radius', /positive/],
+    ['specular without eye', { ...HEAD, strokes: [stroke({ kind: 'specular' })] }, 'strokes[0].eye', /missing/],
+    ['eye of 2', { ...HEAD, strokes: [stroke({ kind: 'specular', eye: [0, 1] })] }, 'strokes[0].eye', /expected 3 numbers, got 2/],
+    ['stroke rotation zero', { ...HEAD, strokes: [stroke({ rotation: [0, 0, 0, 0] })] }, 'strokes[0].rotation', /zero length/],
+  ])('%s', (_name, json, field, reason) => {
+    const error = sessionError(json);
+    expect(error.fileName).toBe(FILE);
+    expect(error.field).toBe(field);
+    expect(error.reason).toMatch(reason);
+    expect(error.message).toBe(field ? `${FILE}: ${field}: ${error.reason}` : `${FILE}: ${error.reason}`);
+  });
+});
+
+describe('checkSessionAgainstMesh', () => {
+  const mesh = planeGrid(1, 2); // 9 vertices, 8 triangles
+  const session = (strokes: unknown[]) => parseSession(JSON.stringify({ ...HEAD, strokes }), FILE);
+
+  it('accepts indices inside the mesh', () => {
+    expect(() => checkSessionAgainstMesh(session([
+      { id: 'v', kind: 'diffuse', color: [1, 1, 1], vertices: [0, 8] },
+      { id: 'p', kind: 'diffuse', color: [1, 1, 1], path: [{ face: 7, bary: [1, 0, 0] }], radius: 0.1 },
+    ]), mesh, FILE)).not.toThrow();
+  });
+
+  it('names the stroke whose vertex or face is out of range', () => {
+    const v = () => checkSessionAgainstMesh(session([{ id: 'warm', kind: 'diffuse', color: [1, 1, 1], vertices: [3, 9] }]), mesh, FILE);
+    expect(v).toThrow(SessionError);
+    expect(v).toThrow('s.ibsession.json: strokes[0].vertices[1]: stroke "warm" paints vertex 9, but the mesh "m.obj" has 9 vertices');
+    const f = () => checkSessionAgainstMesh(session([
+      { id: 'ok', kind: 'diffuse', color: [1, 1, 1], vertices: [0] },
+      { id: 'cool', kind: 'diffuse', color: [1, 1, 1], path: [{ face: 0, bary: [1, 0, 0] }, { face: 8, bary: [1, 0, 0] }], radius: 0.1 },
+    ]), mesh, FILE);
+    expect(f).toThrow(/strokes\[1\]\.path\[1\]\.face: stroke "cool" touches face 8, but the mesh "m.obj" has 8 triangles/);
+  });
+});
