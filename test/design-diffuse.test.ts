@@ -134,4 +134,21 @@ describe('DiffuseDesign', () => {
     const dark = design.solve(settings, identity);
     expect(dark.coefficients[0]).toBeCloseTo(2 * bright.coefficients[0], 6);
   });
+
+  test('transfer with more bands than the solve gives the same light as transfer cut to the solve', () => {
+    const wide = analyticTransfer(mesh, 5);
+    const strokes: Stroke[] = [
+      { id: 'a', kind: 'diffuse', color: [1, 0.6, 0.2], vertices: Array.from({ length: 80 }, (_, k) => 3 * k) },
+      { id: 'b', kind: 'diffuse', color: [0.1, 0.2, 0.8], vertices: Array.from({ length: 40 }, (_, k) => 400 + k), rotation: [0.1, 0.2, 0, 0.97] },
+    ];
+    const narrow = new DiffuseDesign(mesh, transfer, 3, albedo);
+    const broad = new DiffuseDesign(mesh, wide, 5, albedo);
+    narrow.setStrokes(strokes);
+    broad.setStrokes(strokes);
+    const a = narrow.solve(settings, identity), b = broad.solve(settings, identity);
+    expect(b.bands).toBe(a.bands);
+    for (let i = 0; i < a.coefficients.length; i++) expect(b.coefficients[i]).toBeCloseTo(a.coefficients[i], 7);
+    // And back up to 5 bands: the equations are rebuilt at the larger size.
+    expect(broad.solve({ ...settings, bands: 5 }, identity).bands).toBeGreaterThan(3);
+  });
 });

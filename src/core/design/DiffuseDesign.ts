@@ -19,12 +19,18 @@ import { rotateLighting, shRotation, isIdentityRotation } from './lightingRotati
 export class DiffuseDesign {
   private strokes: Stroke[] = [];
   private readonly assignment: StrokeAssignment;
-  private readonly equations: NormalEquations;
   private readonly solver = new LightingSolver();
+  /** Values per vertex in `transfer`. */
   private readonly stride: number;
+  /**
+   * Bands the normal equations cover: the solve's largest band count. Rows are only as long as
+   * the solve needs (an add costs n², so 9 values instead of 64 is ~50× cheaper).
+   */
+  private bands: number;
+  private equations: NormalEquations;
   /** Per stroke: (M(q_s))ᵀ as n×n row-major, or null for the identity. */
   private frames: (Float64Array | null)[] = [];
-  private readonly rotatedRow: Float64Array;
+  private rotatedRow: Float64Array;
   private albedo: Vec3;
 
   constructor(
@@ -39,6 +45,7 @@ export class DiffuseDesign {
       throw new Error(`design: transfer has ${transfer.length} values, expected ${vertexTotal} vertices × ${this.stride}`);
     }
     this.assignment = new StrokeAssignment(mesh);
+    this.bands = transferBands;
     this.equations = new NormalEquations(this.stride);
     this.rotatedRow = new Float64Array(this.stride);
     this.albedo = [...albedo];
@@ -96,18 +103,27 @@ export class DiffuseDesign {
 
   /** The lighting that best makes the painted colours, shown with the session rotation applied. */
   solve(settings: SolverSettings, rotation: Quaternion): DesignLighting {
+    const bands = Math.min(settings.bands, this.transferBands);
+    if (bands !== this.bands) this.resize(bands);
     let lighting: DesignLighting;
     if (this.equations.rows === 0) {
       lighting = defaultLighting();
     } else {
       const result = this.solver.solve(this.equations, {
-        maxBands: Math.min(settings.bands, this.transferBands),
+        maxBands: bands,
         nonNegative: settings.nonNegative,
         adaptive: settings.adaptive,
       });
       lighting = { bands: result.bands, coefficients: result.coefficients };
     }
     return isIdentityRotation(rotation) ? lighting : rotateLighting(lighting, rotation);
+  }
+
+  private resize(bands: number): void {
+    this.bands = bands;
+    this.equations = new NormalEquations(bands * bands);
+    this.rotatedRow = new Float64Array(bands * bands);
+    this.setStrokes(this.strokes);
   }
 
   private claimIncrementally(index: number, stroke: Stroke, fromPoint: number): void {
@@ -119,8 +135,8 @@ export class DiffuseDesign {
 
   private frameOf(stroke: Stroke): Float64Array | null {
     if (!stroke.rotation || isIdentityRotation(stroke.rotation)) return null;
-    const m = shRotation(this.transferBands, stroke.rotation);
-    const n = this.stride;
+    const m = shRotation(this.bands, stroke.rotation);
+    const n = this.bands * this.bands;
     const transposed = new Float64Array(n * n);
     for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) transposed[j * n + i] = m[i * n + j];
     return transposed;
@@ -137,7 +153,7 @@ export class DiffuseDesign {
     let row: ArrayLike<number> = this.transfer;
     let offset = v * this.stride;
     if (frame) {
-      const n = this.stride;
+      const n = this.bands * this.bands;
       for (let i = 0; i < n; i++) {
         let s = 0;
         for (let j = 0; j < n; j++) s += frame[i * n + j] * this.transfer[offset + j];
