@@ -5,16 +5,19 @@
 // rank(P) is the numerical rank: the number of singular values σ > RANK_TOLERANCE · σ_max. The σ
 // come from the eigenvalues of H = PᵀP (σ² = λ, symmetricEigenvalues.ts), so the test is
 // λ > RANK_TOLERANCE² · λ_max.
-// RANK_TOLERANCE = 1e-4 sits far above the rounding of Float32 transfer (~1e-7 relative) and of
-// the incremental H (~1e-16 · rows, and λ resolves to ~1e-16 λ_max, well below 1e-8 λ_max), and
-// below the weakest band a full painting genuinely determines: unshadowed transfer scales band l
-// by Âₗ/π, whose smallest non-zero value below 8 bands is Â₆/π = 1/64.
+// RANK_TOLERANCE = 1e-2 is an effective rank, not a rounding threshold: it sits below the weakest
+// band a full painting genuinely determines (unshadowed transfer scales band l by Âₗ/π, whose
+// smallest non-zero value below 8 bands is Â₆/π = 1/64), and above the directions a single
+// stroke on a curved patch only pretends to determine. With 1e-4 one stroke on the bunny's back
+// was fitted with 3 bands whose light swung 0.8 … 5.5 around the model; at 1e-2 it takes 2 bands
+// and a calm 1.1 … 1.8 — the paper's intent: few strokes, only low frequencies. It is far above
+// the rounding of Float32 transfer (~1e-7) and of the incremental H.
 
 import { MAX_SH_BANDS } from '../sh/basis.ts';
 import { symmetricEigenvalues } from './symmetricEigenvalues.ts';
 
 /** Singular values of P below this fraction of the largest do not count towards its rank. */
-export const RANK_TOLERANCE = 1e-4;
+export const RANK_TOLERANCE = 1e-2;
 
 /** Numerical rank of P from H = PᵀP: its leading k×k block (row stride `stride`). */
 export function numericalRank(H: ArrayLike<number>, k: number, stride = k, tolerance = RANK_TOLERANCE): number {
