@@ -1,0 +1,391 @@
+// The application: wires the page's controls, the viewport, the brush, undo/redo, files and
+// autosave around one DesignEngine. Every edit makes a new DesignState, pushed on the history,
+// shown by the engine and autosaved.
+
+import { serializeSession, parseSession } from '../core/formats/sessionFile.ts';
+import type { Session, Stroke, Vec3 } from '../core/formats/Session.ts';
+import { Viewport } from '../render/Viewport.ts';
+import type { SurfaceHit } from '../render/SurfacePicker.ts';
+import { targetRadianceFromPick } from './colorPick.ts';
+import { DesignEngine, type SolveReport } from './DesignEngine.ts';
+import { freshStrokeId, withSession, withStrokes, type DesignState, type LoadedModel } from './DesignState.ts';
+import { History } from './History.ts';
+import { TransferService } from './TransferService.ts';
+import { saveModel, saveSessionText } from './autosave.ts';
+import { bindKeys } from './keyboard.ts';
+import { readPrefs, writePrefs, type Prefs } from './prefs.ts';
+import { baseName, download, exportEnvironment, isMeshFileName, modelFromFiles } from './files.ts';
+import {
+  BUILTIN_PREFIX, builtinModel, defaultState, namesModel, restoreAutosave, sessionOn, stateFromSessionUrl, type PendingSession,
+} from './sessionLoading.ts';
+import { DiffuseBrushTool } from './tools/DiffuseBrushTool.ts';
+import { findControls, localiseShortcuts, shareLabelTooltips } from './ui/dom.ts';
+import { HelpOverlay } from './ui/HelpOverlay.ts';
+import { Panorama } from './ui/Panorama.ts';
+import { StatusBar } from './ui/StatusBar.ts';
+import { bindFileDrop } from './ui/fileDrop.ts';
+import { Panel, describeMesh } from './ui/Panel.ts';
+
+const DEFAULT_SAMPLES = 1024;
+
+const plural = (n: number, word: string) => `${n.toLocaleString('en')} ${word}${n === 1 ? '' : 's'}`;
+
+export class App {
+  private readonly ui = findControls();
+  private readonly status = new StatusBar(this.ui.statusMessage, this.ui.progress, this.ui.progressBar, this.ui.progressCancel);
+  private readonly viewport = new Viewport(this.ui.canvas);
+  private readonly engine = new DesignEngine(this.viewport, new TransferService(), this.status);
+  private readonly panorama = new Panorama(this.ui.panorama);
+  private readonly help = new HelpOverlay(this.ui.help, this.ui.helpList, this.ui.helpClose);
+  private readonly brush: DiffuseBrushTool;
+  private history: History<DesignState> | null = null;
+  private pending: PendingSession | null = null;
+  /** The opened model whose files are in IndexedDB. */
+  private storedModel: LoadedModel | null = null;
+  private solves = 0;
+  private readonly defaultSamples: number;
+  private prefs: Prefs;
+  private readonly panel: Panel;
+
+  constructor() {
+    const params = new URLSearchParams(location.search);
+    const samples = Number(params.get('samples'));
+    this.defaultSamples = Number.isInteger(samples) && samples >= 1 ? samples : DEFAULT_SAMPLES;
+    this.prefs = readPrefs({
+      brushColor: this.ui.brushColor.value,
+      brushIntensity: 1,
+      brushRadius: Number(this.ui.brushRadius.value),
+      exposure: 0,
+      immediate: true,
+      showStrokes: true,
+      showPanorama: false,
+    });
+    this.brush = new DiffuseBrushTool(this.ui.viewportWrap, this.ui.canvas, {
+      paintBlocker: () => this.paintBlocker(),
+      pick: (x, y) => this.pick(x, y),
+      radius: () => this.brushRadiusModelUnits(),
+      color: () => this.brushTarget(),
+      rotation: () => {
+        const q = this.state?.session.rotation;
+        return q && Math.abs(q[3]) < 1 ? [...q] : undefined; // CONTRACT.md: strokes count in the frame they were painted in
+      },
+      newStrokeId: () => freshStrokeId(this.state?.session.strokes ?? []),
+      strokeChanged: (stroke) => this.engine.updateLiveStroke(stroke, this.prefs.immediate),
+      strokeEnded: (stroke, reason) => this.strokeEnded(stroke, reason),
+      hover: (hit) => this.hover(hit),
+    });
+    this.engine.onSolved = (report) => this.solved(report);
+    this.engine.onReadyChanged = (ready) => {
+      this.ui.canvas.dataset.ready = String(ready);
+      this.ui.viewportWrap.classList.toggle('painting', ready && this.brush.active);
+    };
+    this.panel = new Panel(this.ui, this.prefs, {
+      setPref: (key, value) => this.setPref(key, value),
+      editSession: (change) => {
+        const state = this.state;
+        if (state) void this.edit(withSession(state, change(state.session)));
+      },
+    });
+    this.applyDisplayPrefs();
+    this.bindToolbar();
+    bindKeys({
+      undo: () => this.undo(),
+      redo: () => this.redo(),
+      saveSession: () => this.saveSession(),
+      escape: () => {
+        if (this.status.cancelRunning()) return;
+        if (this.help.open) this.help.toggle(false);
+        else this.setTool(false);
+      },
+      diffuseBrush: () => this.setTool(true),
+      scaleBrush: (factor) => this.scaleBrush(factor),
+      openModel: () => this.ui.modelFile.click(),
+      exportEnvironment: () => this.exportEnvironment(),
+      frameModel: () => this.viewport.frameModel(),
+      toggleHelp: () => this.help.toggle(),
+    });
+    bindFileDrop(this.ui.viewportWrap, (files) => this.openFiles(files));
+    shareLabelTooltips(document);
+    localiseShortcuts(document);
+  }
+
+  private get state(): DesignState | null {
+    return this.history?.current ?? null;
+  }
+
+  /** Opens `?session=URL`, else the autosave, else the bunny under the default light. */
+  async start(): Promise<void> {
+    const params = new URLSearchParams(location.search);
+    let initial: DesignState | null = null;
+    let notice: { text: string; error: boolean } | null = null;
+    const sessionUrl = params.get('session');
+    if (sessionUrl) {
+      try {
+        initial = await stateFromSessionUrl(new URL(sessionUrl, location.href));
+        // From now on the autosave carries the design; a reload must not throw edits away.
+        params.delete('session');
+        history.replaceState(null, '', `${location.pathname}${params.size ? `?${params}` : ''}${location.hash}`);
+      } catch (error) {
+        notice = { text: `Could not open the session ${sessionUrl}: ${(error as Error).message}`, error: true };
+      }
+    }
+    if (!initial) {
+      const restored = await restoreAutosave();
+      if (restored.kind === 'state') initial = restored.state;
+      else if (restored.kind === 'pending') {
+        this.pending = restored.pending;
+        notice ??= { text: restored.message, error: false };
+      } else if (restored.kind === 'corrupt') notice ??= { text: restored.message, error: true };
+    }
+    initial ??= defaultState(this.defaultSamples);
+    this.history = new History(initial);
+    const pose = this.prefs.camera?.model === initial.session.mesh ? this.prefs.camera.pose : null;
+    const shown = this.show(initial, { solve: true, frame: !pose });
+    if (pose) this.viewport.setPose(pose);
+    await shown;
+    // After the engine's own "ready", so that it is what the status bar says.
+    if (notice?.error) this.status.error(notice.text);
+    else if (notice) this.status.show(notice.text);
+  }
+
+  // ——— state changes ———
+
+  /** Records an edit and shows it. */
+  private edit(next: DesignState): Promise<void> {
+    this.history!.push(next);
+    return this.show(next, { solve: this.prefs.immediate, frame: true });
+  }
+
+  private show(state: DesignState, options: { solve: boolean; frame: boolean }): Promise<void> {
+    this.panel.showSession(state.session);
+    this.panel.showModel(state.model);
+    this.updateHistoryButtons();
+    this.autosave(state);
+    return this.engine.apply(state, options).catch((error: Error) => this.status.error(error.message));
+  }
+
+  private undo(): void {
+    if (this.brush.drawing) return;
+    const state = this.history?.undo();
+    if (state) void this.show(state, { solve: this.prefs.immediate, frame: true }).then(() => this.status.show('Undone.'));
+  }
+
+  private redo(): void {
+    if (this.brush.drawing) return;
+    const state = this.history?.redo();
+    if (state) void this.show(state, { solve: this.prefs.immediate, frame: true }).then(() => this.status.show('Redone.'));
+  }
+
+  private autosave(state: DesignState): void {
+    if (!saveSessionText(serializeSession(state.session))) this.status.error('Autosave failed (browser storage is full or disabled): save the session to a file to keep it.');
+    if (state.model.files && state.model !== this.storedModel) {
+      this.storedModel = state.model;
+      saveModel({ name: state.model.ref, files: state.model.files }).catch(() =>
+        this.status.error(`Could not keep a copy of ${state.model.ref} in the browser: after a reload you will be asked to open it again.`));
+    }
+  }
+
+  private updateHistoryButtons(): void {
+    this.ui.undo.disabled = !this.history?.canUndo;
+    this.ui.redo.disabled = !this.history?.canRedo;
+  }
+
+  // ——— painting ———
+
+  private paintBlocker(): string | null {
+    if (this.engine.ready) return null;
+    return this.engine.computing
+      ? 'The light transport is still being computed: painting starts when it is ready.'
+      : 'Painting needs the light transport: press Solve to compute it.';
+  }
+
+  private pick(clientX: number, clientY: number): SurfaceHit | null {
+    const view = this.engine.view;
+    if (!view) return null;
+    const [x, y] = this.viewport.toNdc(clientX, clientY);
+    return view.picker.pick(this.viewport.camera, x, y);
+  }
+
+  private brushRadiusModelUnits(): number {
+    return (this.prefs.brushRadius / 100) * 2 * (this.engine.view?.size ?? 1);
+  }
+
+  private brushTarget(): Vec3 {
+    return targetRadianceFromPick(this.prefs.brushColor, this.prefs.exposure, this.prefs.brushIntensity);
+  }
+
+  private strokeEnded(stroke: Stroke | null, reason: 'missed' | 'refused'): void {
+    const state = this.state;
+    if (!stroke || !state) {
+      this.status.show(reason === 'refused' ? this.paintBlocker() ?? '' : 'That stroke missed the model: start it on the surface.');
+      return;
+    }
+    const next = withStrokes(state, [...state.session.strokes, stroke]);
+    this.history!.push(next);
+    this.engine.adoptState(next); // the design already holds the stroke: nothing to rebuild
+    this.autosave(next);
+    this.updateHistoryButtons();
+    this.status.show(`Painted stroke ${stroke.id} (${stroke.path!.length} points).${this.prefs.immediate ? '' : ' Press Solve to update the light.'}`);
+  }
+
+  private hover(hit: SurfaceHit | null): void {
+    this.viewport.cursor.place(hit?.position ?? null, hit?.normal ?? null, this.brushRadiusModelUnits());
+    this.viewport.requestRender();
+  }
+
+  private solved(report: SolveReport): void {
+    const { lighting } = report;
+    this.panorama.update(lighting.coefficients, lighting.bands, this.prefs.exposure);
+    const n = lighting.bands * lighting.bands;
+    this.ui.lightingReadout.textContent = this.engine.stale
+      ? `${report.paintedVertices.toLocaleString('en')} painted vertices · out of date: press Solve`
+      : `${lighting.bands} bands (${n} coefficients) · ${report.paintedVertices.toLocaleString('en')} painted vertices · solved in ${report.milliseconds.toFixed(1)} ms`;
+    this.ui.solve.classList.toggle('stale', this.engine.stale);
+    if (!this.engine.stale) this.ui.canvas.dataset.solves = String(++this.solves);
+  }
+
+  private setTool(active: boolean): void {
+    this.brush.active = active;
+    this.ui.toolDiffuse.setAttribute('aria-pressed', String(active));
+    this.ui.viewportWrap.classList.toggle('painting', active && this.engine.ready);
+    if (!active) this.hover(null);
+  }
+
+  // ——— files ———
+
+  private async openModel(files: File[]): Promise<void> {
+    const current = this.state;
+    if (!current || files.length === 0) return;
+    let model: LoadedModel;
+    try {
+      this.status.show(`Reading ${files[0].name}…`, 'busy');
+      model = await modelFromFiles(files);
+    } catch (error) {
+      this.status.error(`Could not open the model: ${(error as Error).message}. The current model and strokes are unchanged.`);
+      return;
+    }
+    const pending = this.pending;
+    if (pending && namesModel(pending.session, model)) {
+      this.pending = null;
+      try {
+        await this.edit(sessionOn(pending.session, model, pending.fileName));
+        this.status.show(`Opened ${pending.fileName} on ${model.ref}.`);
+      } catch (error) {
+        this.status.error((error as Error).message);
+      }
+      return;
+    }
+    await this.edit({ model, session: { ...current.session, mesh: model.ref, strokes: [], rotation: [0, 0, 0, 1] } });
+    if (this.engine.ready) this.status.show(`Opened ${model.ref}: ${describeMesh(model)}. Undo brings the previous model back.`);
+  }
+
+  private async openSession(file: File): Promise<void> {
+    const current = this.state;
+    if (!current) return;
+    let session: Session;
+    try {
+      session = parseSession(await file.text(), file.name);
+    } catch (error) {
+      this.status.error(`Could not open the session: ${(error as Error).message}. Nothing was changed.`);
+      return;
+    }
+    try {
+      if (session.mesh.startsWith(BUILTIN_PREFIX)) await this.edit(sessionOn(session, builtinModel(session.mesh), file.name));
+      else if (namesModel(session, current.model)) await this.edit(sessionOn(session, current.model, file.name));
+      else {
+        this.pending = { session, fileName: file.name };
+        this.status.show(`${file.name} is painted on "${baseName(session.mesh)}": open that model file (Open model) to apply it.`);
+        return;
+      }
+      this.status.show(`Opened ${file.name}: ${plural(session.strokes.length, 'stroke')}.`);
+    } catch (error) {
+      this.status.error(`Could not open the session: ${(error as Error).message}. Nothing was changed.`);
+    }
+  }
+
+  private saveSession(): void {
+    const state = this.state;
+    if (!state) return;
+    download('design.ibsession.json', serializeSession(state.session), 'application/json');
+    this.status.show(`Saved design.ibsession.json (${plural(state.session.strokes.length, 'stroke')}, model ${state.session.mesh}).`);
+  }
+
+  private exportEnvironment(): void {
+    try {
+      exportEnvironment(this.engine.lighting);
+      this.status.show(`Exported environment.hdr and lighting.json (${this.engine.lighting.bands} bands)${this.engine.stale ? ': the light shown is out of date, press Solve and export again for the latest strokes' : ''}.`);
+    } catch (error) {
+      this.status.error(`Export failed: ${(error as Error).message}`);
+    }
+  }
+
+  private openFiles(files: File[]): void {
+    if (files.length === 0) return;
+    const session = files.find((f) => f.name.toLowerCase().endsWith('.json'));
+    if (session && !files.some((f) => isMeshFileName(f.name))) void this.openSession(session);
+    else void this.openModel(files);
+  }
+
+  // ——— controls ———
+
+  private bindToolbar(): void {
+    const { ui } = this;
+    ui.toolDiffuse.addEventListener('click', () => this.setTool(true));
+    ui.openModel.addEventListener('click', () => ui.modelFile.click());
+    ui.modelFile.addEventListener('change', () => {
+      const files = [...(ui.modelFile.files ?? [])];
+      ui.modelFile.value = '';
+      void this.openModel(files);
+    });
+    ui.openSession.addEventListener('click', () => ui.sessionFile.click());
+    ui.sessionFile.addEventListener('change', () => {
+      const file = ui.sessionFile.files?.[0];
+      ui.sessionFile.value = '';
+      if (file) void this.openSession(file);
+    });
+    ui.saveSession.addEventListener('click', () => this.saveSession());
+    ui.exportEnvironment.addEventListener('click', () => this.exportEnvironment());
+    ui.undo.addEventListener('click', () => this.undo());
+    ui.redo.addEventListener('click', () => this.redo());
+    ui.helpButton.addEventListener('click', () => this.help.toggle());
+    ui.solve.addEventListener('click', () => {
+      if (this.engine.ready) this.engine.solve();
+      else if (!this.engine.computing && this.state) void this.show(this.state, { solve: true, frame: false });
+    });
+    this.viewport.controls.addEventListener('start', () => this.hover(null));
+    this.viewport.controls.addEventListener('end', () => {
+      const state = this.state;
+      if (state) this.setPref('camera', { model: state.session.mesh, pose: this.viewport.getPose() });
+    });
+  }
+
+  private setPref<K extends keyof Prefs>(key: K, value: Prefs[K]): void {
+    this.prefs[key] = value;
+    this.applyDisplayPrefs();
+    writePrefs(this.prefs);
+  }
+
+  /** Shows what the preferences change on screen (exposure, marks, panorama). */
+  private applyDisplayPrefs(): void {
+    const { prefs } = this;
+    this.panel.showPrefs(prefs);
+    this.viewport.material.setExposure(prefs.exposure);
+    this.viewport.material.setShowStrokes(prefs.showStrokes);
+    this.viewport.corner.setExposure(prefs.exposure);
+    this.panorama.setVisible(prefs.showPanorama);
+    this.panorama.update(this.engine.lighting.coefficients, this.engine.lighting.bands, prefs.exposure);
+    if (prefs.immediate && this.engine.stale) this.engine.solve();
+    this.viewport.requestRender();
+  }
+
+  private scaleBrush(factor: number): void {
+    const { brushRadius } = this.ui;
+    const min = Number(brushRadius.min), max = Number(brushRadius.max), step = Number(brushRadius.step);
+    const clamp = (x: number) => Math.min(max, Math.max(min, x));
+    let next = clamp(Math.round((this.prefs.brushRadius * factor) / step) * step);
+    // Near the small end one factor is less than a step: move by a step instead.
+    if (next === this.prefs.brushRadius) next = clamp(next + (factor > 1 ? step : -step));
+    this.setPref('brushRadius', next);
+    this.status.show(`Brush radius ${next}% of the model's size.`);
+  }
+}

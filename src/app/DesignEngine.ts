@@ -1,0 +1,189 @@
+// Brings the viewport in line with a design state: the model on screen, its transfer (fetched or
+// computed, with progress), the DiffuseDesign that turns strokes into lighting, and the lighting
+// in every view (model, corner sphere, panorama). While a model's transfer is being computed it is
+// shown under the exact unshadowed transfer, and painting waits.
+
+import type { Stroke } from '../core/formats/Session.ts';
+import type { TransferOptions } from '../core/prt/transferOptions.ts';
+import type { DesignLighting } from '../core/design/DesignLighting.ts';
+import { DiffuseDesign } from '../core/design/DiffuseDesign.ts';
+import { defaultLighting } from '../core/design/shading.ts';
+import { unshadowedTransfer } from '../core/sh/cosineLobe.ts';
+import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
+import type { ModelView, Viewport } from '../render/Viewport.ts';
+import { transferCovers, transferOptionsOf, type DesignState, type LoadedModel } from './DesignState.ts';
+import type { TransferService } from './TransferService.ts';
+import type { StatusBar } from './ui/StatusBar.ts';
+
+export interface SolveReport {
+  lighting: DesignLighting;
+  paintedVertices: number;
+  milliseconds: number;
+}
+
+export class DesignEngine {
+  /** The state on screen (its transfer may still be on its way). */
+  state: DesignState | null = null;
+  lighting: DesignLighting = defaultLighting();
+  /** True when strokes changed since the lighting was solved (deferred mode). */
+  stale = false;
+  view: ModelView | null = null;
+  private design: DiffuseDesign | null = null;
+  private transfer: { model: LoadedModel; options: TransferOptions } | null = null;
+  private pending: { model: LoadedModel; options: TransferOptions; abort: AbortController; done: Promise<void> } | null = null;
+  /** After every solve, and when the lighting goes out of date (deferred mode). */
+  onSolved: ((report: SolveReport) => void) | null = null;
+  /** When painting becomes possible or impossible. */
+  onReadyChanged: ((ready: boolean) => void) | null = null;
+
+  constructor(
+    private readonly viewport: Viewport,
+    private readonly transfers: TransferService,
+    private readonly status: StatusBar,
+  ) {}
+
+  get ready(): boolean {
+    return this.design !== null;
+  }
+
+  get computing(): boolean {
+    return this.pending !== null;
+  }
+
+  /**
+   * Shows `next`. `solve`: re-solve the lighting now (else, in deferred mode, it is marked stale).
+   * Resolves when the state is fully applied (its transfer included), or when superseded.
+   */
+  async apply(next: DesignState, options: { solve: boolean; frame?: boolean }): Promise<void> {
+    const previous = this.state;
+    this.state = next;
+    if (!previous || previous.model !== next.model) {
+      this.view = this.viewport.setModel(next.model.mesh);
+      if (options.frame) this.viewport.frameModel();
+      this.setDesign(null);
+      this.transfer = null;
+    }
+    this.viewport.material.setAlbedo(next.session.material.albedo);
+    const want = transferOptionsOf(next.session);
+    const serves = (t: { model: LoadedModel; options: TransferOptions } | null) => t !== null && t.model === next.model && transferCovers(t.options, want);
+
+    if (serves(this.transfer) && this.design) {
+      this.design.setAlbedo(next.session.material.albedo);
+      if (!previous || previous.session.strokes !== next.session.strokes) this.design.setStrokes(next.session.strokes);
+      if (options.solve) this.solve();
+      else this.markStale();
+      return;
+    }
+    // The transfer on its way serves this state too: it will build the design from the latest state.
+    if (this.pending && serves(this.pending)) return this.pending.done;
+    this.pending?.abort.abort();
+    if (!this.transfer) this.showPreview(next.model.mesh, want.bands);
+    this.setDesign(null);
+    const abort = new AbortController();
+    const done = this.fetchTransfer(next.model, want, abort);
+    this.pending = { model: next.model, options: want, abort, done };
+    return done;
+  }
+
+  private async fetchTransfer(model: LoadedModel, want: TransferOptions, abort: AbortController): Promise<void> {
+    const name = model.ref.replace(/^builtin:/, '');
+    this.status.show(`Computing light transport for ${name} (${want.samples} samples, ${want.shadows ? 'with' : 'no'} shadows)… painting starts when it is ready.`, 'busy');
+    const task = this.status.begin(() => abort.abort());
+    const started = performance.now();
+    const superseded = () => this.pending?.abort !== abort;
+    try {
+      const { transfer, source } = await this.transfers.get(model.mesh, want, { signal: abort.signal, onProgress: (f) => task.update(f) });
+      if (superseded()) return;
+      this.pending = null;
+      const state = this.state!; // the latest state: edits made while waiting are included
+      this.transfer = { model, options: want };
+      this.viewport.material.setTransfer(transfer, want.bands, model.mesh.positions.length / 3);
+      const design = new DiffuseDesign(model.mesh, transfer, want.bands, state.session.material.albedo);
+      design.setStrokes(state.session.strokes);
+      this.setDesign(design);
+      const seconds = ((performance.now() - started) / 1000).toFixed(1);
+      this.status.show(source === 'computed' ? `Light transport ready (${seconds} s). Paint on the model.` : 'Ready. Paint on the model.');
+      this.solve();
+    } catch (error) {
+      if (superseded()) return;
+      this.pending = null;
+      if ((error as Error).name === 'AbortError') this.status.show('Light transport cancelled. Painting needs it: press Solve to compute it again.');
+      else this.status.error(`Light transport failed: ${(error as Error).message}`);
+    } finally {
+      task.end();
+    }
+  }
+
+  /** Cancels a running transfer computation; returns whether one was running. */
+  cancel(): boolean {
+    if (!this.pending) return false;
+    this.pending.abort.abort();
+    return true;
+  }
+
+  /** The stroke being drawn grew (DiffuseDesign.updateLastStroke); re-solves when `solve`. */
+  updateLiveStroke(stroke: Stroke, solve: boolean): void {
+    if (!this.design) return;
+    this.design.updateLastStroke(stroke);
+    if (solve) this.solve();
+    else this.markStale();
+  }
+
+  /** The live stroke became part of `next` (same strokes the design already has). */
+  adoptState(next: DesignState): void {
+    this.state = next;
+  }
+
+  /** Solves the lighting from the painted strokes and shows it. */
+  solve(): void {
+    const state = this.state;
+    if (!this.design || !state) return;
+    const started = performance.now();
+    try {
+      this.lighting = this.design.solve(state.session.solver, state.session.rotation);
+    } catch (error) {
+      this.status.error(`Solve failed: ${(error as Error).message}`);
+      return;
+    }
+    this.stale = false;
+    this.showLighting();
+    this.onSolved?.({ lighting: this.lighting, paintedVertices: this.design.paintedVertexCount, milliseconds: performance.now() - started });
+  }
+
+  /** Pushes the current lighting and painted marks to the viewport. */
+  showLighting(): void {
+    const { coefficients, bands } = this.lighting;
+    this.viewport.material.setLighting(coefficients, bands);
+    this.viewport.corner.setLighting(coefficients, bands);
+    this.refreshMarks();
+    this.viewport.requestRender();
+  }
+
+  private markStale(): void {
+    this.stale = true;
+    this.refreshMarks();
+    this.viewport.requestRender();
+    this.onSolved?.({ lighting: this.lighting, paintedVertices: this.design?.paintedVertexCount ?? 0, milliseconds: 0 });
+  }
+
+  private refreshMarks(): void {
+    this.view?.overlay.update(this.design ? this.design.targets() : null);
+  }
+
+  private setDesign(design: DiffuseDesign | null): void {
+    const was = this.design !== null;
+    this.design = design;
+    if (was !== (design !== null)) this.onReadyChanged?.(design !== null);
+  }
+
+  /** The model under the current lighting with exact unshadowed transfer, until the real one comes. */
+  private showPreview(mesh: TriangleMesh, bands: number): void {
+    const n = bands * bands;
+    const count = mesh.positions.length / 3;
+    const transfer = new Float32Array(count * n);
+    const { normals } = mesh;
+    for (let v = 0; v < count; v++) unshadowedTransfer(bands, normals[3 * v], normals[3 * v + 1], normals[3 * v + 2], transfer, v * n);
+    this.viewport.material.setTransfer(transfer, bands, count);
+    this.showLighting();
+  }
+}

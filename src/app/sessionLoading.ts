@@ -1,0 +1,81 @@
+// Where a session's model comes from: a built-in, the model already open, a model served next to
+// a session URL, or the copy autosave keeps in IndexedDB. When none of these has it, the session
+// waits (`pending`) until the user opens that model file.
+
+import { defaultSession, type Session } from '../core/formats/Session.ts';
+import { checkSessionAgainstMesh, parseSession } from '../core/formats/sessionFile.ts';
+import { builtinMesh } from '../core/mesh/builtinMeshes.ts';
+import type { DesignState, LoadedModel } from './DesignState.ts';
+import { loadModel, loadSessionText } from './autosave.ts';
+import { baseName, modelFromStored, modelFromUrl } from './files.ts';
+
+export const BUILTIN_PREFIX = 'builtin:';
+export const DEFAULT_MODEL_REF = 'builtin:bunny';
+
+export interface PendingSession {
+  session: Session;
+  fileName: string;
+}
+
+export function builtinModel(ref: string): LoadedModel {
+  return { ref, mesh: builtinMesh(ref.slice(BUILTIN_PREFIX.length)) };
+}
+
+/** Whether a session's `mesh` names this model (by file name: sessions hold relative paths). */
+export function namesModel(session: Session, model: LoadedModel): boolean {
+  if (session.mesh.startsWith(BUILTIN_PREFIX) || model.ref.startsWith(BUILTIN_PREFIX)) return session.mesh === model.ref;
+  return baseName(session.mesh).toLowerCase() === baseName(model.ref).toLowerCase();
+}
+
+/** The state of `session` painted on `model`; throws SessionError when its strokes do not fit. */
+export function sessionOn(session: Session, model: LoadedModel, fileName: string): DesignState {
+  checkSessionAgainstMesh(session, model.mesh, fileName);
+  return { model, session };
+}
+
+/** A fresh design on the default model. */
+export function defaultState(samples: number): DesignState {
+  const session = defaultSession(DEFAULT_MODEL_REF);
+  session.transfer.samples = samples;
+  return { model: builtinModel(DEFAULT_MODEL_REF), session };
+}
+
+/** `?session=URL`: the session and its model, fetched from the same origin. */
+export async function stateFromSessionUrl(url: URL): Promise<DesignState> {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url.pathname}: HTTP ${response.status} ${response.statusText}`);
+  const fileName = baseName(url.pathname);
+  const session = parseSession(await response.text(), fileName);
+  const model = session.mesh.startsWith(BUILTIN_PREFIX) ? builtinModel(session.mesh) : await modelFromUrl(new URL(session.mesh, url), session.mesh);
+  return sessionOn(session, model, fileName);
+}
+
+export type Restored =
+  | { kind: 'none' }
+  | { kind: 'state'; state: DesignState }
+  | { kind: 'pending'; pending: PendingSession; message: string }
+  | { kind: 'corrupt'; message: string };
+
+/** The autosaved design, with its model from IndexedDB when it is not a built-in. */
+export async function restoreAutosave(): Promise<Restored> {
+  const text = loadSessionText();
+  if (text === null) return { kind: 'none' };
+  const fileName = 'autosave';
+  let session: Session;
+  try {
+    session = parseSession(text, fileName);
+  } catch (error) {
+    return { kind: 'corrupt', message: `The autosaved design could not be read (${(error as Error).message}); starting a new one.` };
+  }
+  try {
+    if (session.mesh.startsWith(BUILTIN_PREFIX)) return { kind: 'state', state: sessionOn(session, builtinModel(session.mesh), fileName) };
+    const stored = await loadModel();
+    if (stored && baseName(stored.name).toLowerCase() === baseName(session.mesh).toLowerCase()) {
+      const model = await modelFromStored(stored);
+      return { kind: 'state', state: sessionOn(session, model, fileName) };
+    }
+    return { kind: 'pending', pending: { session, fileName }, message: `Your last design was painted on "${baseName(session.mesh)}", which this browser no longer has: open that model to continue it.` };
+  } catch (error) {
+    return { kind: 'corrupt', message: `The autosaved design could not be restored (${(error as Error).message}); starting a new one.` };
+  }
+}

@@ -1,0 +1,45 @@
+// The "?" overlay: every keyboard shortcut and mouse gesture, from one table.
+
+import { shortcutText } from './dom.ts';
+
+export const SHORTCUTS: readonly [keys: string, what: string][] = [
+  ['B', 'Diffuse brush'],
+  ['[  ]', 'Smaller / larger brush'],
+  ['Left-drag', 'Paint with the active brush'],
+  ['Right-drag, Alt+left-drag', 'Orbit the camera'],
+  ['Middle-drag, Shift+right-drag', 'Pan'],
+  ['Wheel', 'Zoom'],
+  ['Ctrl+Z', 'Undo'],
+  ['Ctrl+Shift+Z, Ctrl+Y', 'Redo'],
+  ['Ctrl+S', 'Save session'],
+  ['O', 'Open model'],
+  ['E', 'Export environment'],
+  ['F', 'Frame the model'],
+  ['Esc', 'Cancel a computation / stop painting tool / close this'],
+  ['?', 'Show or hide this help'],
+];
+
+export class HelpOverlay {
+  constructor(
+    private readonly dialog: HTMLElement,
+    list: HTMLElement,
+    close: HTMLButtonElement,
+  ) {
+    for (const [keys, what] of SHORTCUTS) {
+      const dt = document.createElement('dt');
+      dt.textContent = shortcutText(keys);
+      const dd = document.createElement('dd');
+      dd.textContent = what;
+      list.append(dt, dd);
+    }
+    close.addEventListener('click', () => this.toggle(false));
+  }
+
+  get open(): boolean {
+    return !this.dialog.hidden;
+  }
+
+  toggle(open = !this.open): void {
+    this.dialog.hidden = !open;
+  }
+}

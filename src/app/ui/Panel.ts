@@ -1,0 +1,86 @@
+// The right-hand panel: brush, lighting, material and light-transport controls. Preferences go
+// back through `setPref`; design settings become session edits (undoable, autosaved). The panel
+// shows what the current state says after every undo, redo or file opened.
+
+import type { Session } from '../../core/formats/Session.ts';
+import { triangleCount, vertexCount } from '../../core/mesh/TriangleMesh.ts';
+import { albedoFromHex, hexFromAlbedo } from '../colorPick.ts';
+import type { LoadedModel } from '../DesignState.ts';
+import { baseName } from '../files.ts';
+import type { Prefs } from '../prefs.ts';
+import { BUILTIN_PREFIX } from '../sessionLoading.ts';
+import type { Controls } from './dom.ts';
+
+export interface PanelHandlers {
+  setPref<K extends keyof Prefs>(key: K, value: Prefs[K]): void;
+  editSession(change: (session: Session) => Partial<Session>): void;
+}
+
+export class Panel {
+  constructor(
+    private readonly ui: Controls,
+    prefs: Prefs,
+    handlers: PanelHandlers,
+  ) {
+    ui.brushColor.value = prefs.brushColor;
+    ui.brushIntensity.value = String(prefs.brushIntensity);
+    ui.brushRadius.value = String(prefs.brushRadius);
+    ui.exposure.value = String(prefs.exposure);
+    ui.immediate.checked = prefs.immediate;
+    ui.showStrokes.checked = prefs.showStrokes;
+    ui.showPanorama.checked = prefs.showPanorama;
+    this.showPrefs(prefs);
+
+    const { setPref, editSession } = handlers;
+    ui.brushColor.addEventListener('input', () => setPref('brushColor', ui.brushColor.value));
+    ui.brushIntensity.addEventListener('input', () => {
+      const value = Number(ui.brushIntensity.value);
+      const valid = ui.brushIntensity.value.trim() !== '' && Number.isFinite(value) && value >= 0;
+      ui.brushIntensity.setAttribute('aria-invalid', String(!valid));
+      if (valid) setPref('brushIntensity', value);
+    });
+    ui.brushRadius.addEventListener('input', () => setPref('brushRadius', Number(ui.brushRadius.value)));
+    ui.exposure.addEventListener('input', () => setPref('exposure', Number(ui.exposure.value)));
+    ui.immediate.addEventListener('change', () => setPref('immediate', ui.immediate.checked));
+    ui.showStrokes.addEventListener('change', () => setPref('showStrokes', ui.showStrokes.checked));
+    ui.showPanorama.addEventListener('change', () => setPref('showPanorama', ui.showPanorama.checked));
+
+    ui.albedo.addEventListener('change', () => editSession((s) => ({ material: { ...s.material, albedo: albedoFromHex(ui.albedo.value) } })));
+    ui.maxBands.addEventListener('change', () => editSession((s) => ({ solver: { ...s.solver, bands: Number(ui.maxBands.value) } })));
+    ui.nonNegative.addEventListener('change', () => editSession((s) => ({ solver: { ...s.solver, nonNegative: ui.nonNegative.checked } })));
+    ui.adaptive.addEventListener('change', () => editSession((s) => ({ solver: { ...s.solver, adaptive: ui.adaptive.checked } })));
+    ui.shadows.addEventListener('change', () => editSession((s) => ({ transfer: { ...s.transfer, shadows: ui.shadows.checked } })));
+    ui.samples.addEventListener('change', () => editSession((s) => ({ transfer: { ...s.transfer, samples: Number(ui.samples.value) } })));
+  }
+
+  /** The value labels of the sliders. */
+  showPrefs(prefs: Prefs): void {
+    const { ui } = this;
+    ui.brushRadius.value = String(prefs.brushRadius);
+    ui.brushRadiusValue.textContent = `${prefs.brushRadius}%`;
+    ui.brushRadius.setAttribute('aria-valuetext', `${prefs.brushRadius}% of the model's size`);
+    ui.exposureValue.textContent = `${prefs.exposure >= 0 ? '+' : '−'}${Math.abs(prefs.exposure).toFixed(1)} EV`;
+    ui.exposure.setAttribute('aria-valuetext', ui.exposureValue.textContent);
+  }
+
+  showSession(session: Session): void {
+    const { ui } = this;
+    ui.albedo.value = hexFromAlbedo(session.material.albedo);
+    ui.maxBands.value = String(session.solver.bands);
+    ui.nonNegative.checked = session.solver.nonNegative;
+    ui.adaptive.checked = session.solver.adaptive;
+    ui.shadows.checked = session.transfer.shadows;
+    const samples = String(session.transfer.samples);
+    if (![...ui.samples.options].some((o) => o.value === samples)) ui.samples.add(new Option(samples));
+    ui.samples.value = samples;
+  }
+
+  showModel(model: LoadedModel): void {
+    const name = model.ref.startsWith(BUILTIN_PREFIX) ? `${model.ref.slice(BUILTIN_PREFIX.length)} (built-in)` : baseName(model.ref);
+    this.ui.modelReadout.textContent = `${name} · ${describeMesh(model)}`;
+  }
+}
+
+export function describeMesh(model: LoadedModel): string {
+  return `${vertexCount(model.mesh).toLocaleString('en')} vertices · ${triangleCount(model.mesh).toLocaleString('en')} triangles`;
+}

@@ -1,0 +1,74 @@
+// The page's controls (index.html), looked up once with their element types.
+
+function byId<T extends HTMLElement>(id: string, type: new () => T): T {
+  const element = document.getElementById(id);
+  if (!(element instanceof type)) throw new Error(`ui: #${id} is missing from index.html or is not a ${type.name}`);
+  return element;
+}
+
+export function findControls() {
+  return {
+    viewportWrap: byId('viewport-wrap', HTMLDivElement),
+    canvas: byId('viewport', HTMLCanvasElement),
+    toolDiffuse: byId('tool-diffuse', HTMLButtonElement),
+    openModel: byId('open-model', HTMLButtonElement),
+    openSession: byId('open-session', HTMLButtonElement),
+    saveSession: byId('save-session', HTMLButtonElement),
+    exportEnvironment: byId('export-environment', HTMLButtonElement),
+    undo: byId('undo', HTMLButtonElement),
+    redo: byId('redo', HTMLButtonElement),
+    helpButton: byId('help-button', HTMLButtonElement),
+    brushColor: byId('brush-color', HTMLInputElement),
+    brushIntensity: byId('brush-intensity', HTMLInputElement),
+    brushRadius: byId('brush-radius', HTMLInputElement),
+    brushRadiusValue: byId('brush-radius-value', HTMLSpanElement),
+    immediate: byId('immediate', HTMLInputElement),
+    solve: byId('solve', HTMLButtonElement),
+    showStrokes: byId('show-strokes', HTMLInputElement),
+    exposure: byId('exposure', HTMLInputElement),
+    exposureValue: byId('exposure-value', HTMLSpanElement),
+    maxBands: byId('max-bands', HTMLSelectElement),
+    nonNegative: byId('non-negative', HTMLInputElement),
+    adaptive: byId('adaptive', HTMLInputElement),
+    showPanorama: byId('show-panorama', HTMLInputElement),
+    panorama: byId('panorama', HTMLCanvasElement),
+    lightingReadout: byId('lighting-readout', HTMLParagraphElement),
+    albedo: byId('albedo', HTMLInputElement),
+    shadows: byId('shadows', HTMLInputElement),
+    samples: byId('samples', HTMLSelectElement),
+    modelReadout: byId('model-readout', HTMLParagraphElement),
+    statusMessage: byId('status-message', HTMLSpanElement),
+    progress: byId('progress', HTMLSpanElement),
+    progressBar: byId('progress-bar', HTMLProgressElement),
+    progressCancel: byId('progress-cancel', HTMLButtonElement),
+    modelFile: byId('model-file', HTMLInputElement),
+    sessionFile: byId('session-file', HTMLInputElement),
+    help: byId('help', HTMLDivElement),
+    helpList: byId('help-list', HTMLElement),
+    helpClose: byId('help-close', HTMLButtonElement),
+  };
+}
+
+export type Controls = ReturnType<typeof findControls>;
+
+/** A label's tooltip also on the control inside it, so hovering either explains it. */
+export function shareLabelTooltips(root: ParentNode): void {
+  for (const label of root.querySelectorAll<HTMLLabelElement>('label[title]')) {
+    const control = label.querySelector('input, select') ?? (label.htmlFor ? document.getElementById(label.htmlFor) : null);
+    if (control && !control.getAttribute('title')) control.setAttribute('title', label.title);
+  }
+}
+
+/** True on Apple platforms, where the shortcuts use ⌘ instead of Ctrl. */
+export const IS_APPLE = typeof navigator !== 'undefined' && /Mac|iPhone|iPad/.test(navigator.platform || navigator.userAgent);
+
+/** "Ctrl+Z" as this platform writes it. */
+export function shortcutText(text: string): string {
+  return IS_APPLE ? text.replace(/Ctrl\+/g, '⌘') : text;
+}
+
+/** Rewrites the Ctrl+ shortcuts in every tooltip for this platform. */
+export function localiseShortcuts(root: ParentNode): void {
+  if (!IS_APPLE) return;
+  for (const element of root.querySelectorAll<HTMLElement>('[title*="Ctrl+"]')) element.title = shortcutText(element.title);
+}

@@ -1,0 +1,33 @@
+// "Show strokes": which vertices the strokes paint, as a per-vertex attribute the PRT material
+// hatches in each stroke's target colour (prtShading.glsl.ts). Fed from the design's own painted
+// targets, so the marks are exactly the vertices the solve is asked to match.
+
+import { BufferAttribute, type BufferGeometry } from 'three';
+import type { PaintTargets } from '../core/strokes/paintTargets.ts';
+
+export class StrokeOverlay {
+  private readonly marks: Float32Array;
+  private readonly attribute: BufferAttribute;
+  private marked = new Uint32Array(0);
+
+  constructor(geometry: BufferGeometry, vertexCount: number) {
+    this.marks = new Float32Array(4 * vertexCount);
+    this.attribute = new BufferAttribute(this.marks, 4);
+    geometry.setAttribute('paintMark', this.attribute);
+  }
+
+  /** Marks exactly the vertices in `targets` (rgb: target radiance, a: 1). */
+  update(targets: PaintTargets | null): void {
+    for (const v of this.marked) this.marks.fill(0, 4 * v, 4 * v + 4);
+    const vertices = targets?.vertices ?? new Uint32Array(0);
+    for (let k = 0; k < vertices.length; k++) {
+      const o = 4 * vertices[k];
+      this.marks[o] = targets!.radiance[3 * k];
+      this.marks[o + 1] = targets!.radiance[3 * k + 1];
+      this.marks[o + 2] = targets!.radiance[3 * k + 2];
+      this.marks[o + 3] = 1;
+    }
+    this.marked = vertices.slice();
+    this.attribute.needsUpdate = true;
+  }
+}

@@ -1,0 +1,167 @@
+// The 3D view: a WebGL2 renderer drawing the model with the PRT material, the corner sphere over
+// the bottom-right corner, and the brush cursor; an orbit camera; rendering on demand.
+// Mouse (OrbitControls): right-drag or Alt+left-drag orbits, middle-drag or Shift+right-drag pans,
+// the wheel zooms; a left-drag without Alt belongs to the active tool (see DiffuseBrushTool).
+
+import {
+  Box3, BufferAttribute, BufferGeometry, Color, LinearSRGBColorSpace, MOUSE, Mesh, PerspectiveCamera, Scene, Sphere, Vector3, WebGLRenderer,
+} from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
+import { PrtMaterial } from './PrtMaterial.ts';
+import { CornerSphere } from './CornerSphere.ts';
+import { BrushCursor } from './BrushCursor.ts';
+import { StrokeOverlay } from './StrokeOverlay.ts';
+import { SurfacePicker } from './SurfacePicker.ts';
+import { FRAMING_DIRECTION, FRAMING_MARGIN } from './framing.ts';
+
+/** Background, as the sRGB code values the page's CSS uses for the viewport (#2a2d33). */
+export const VIEWPORT_BACKGROUND_SRGB = [0x2a, 0x2d, 0x33] as const;
+
+export interface ModelView {
+  geometry: BufferGeometry;
+  picker: SurfacePicker;
+  overlay: StrokeOverlay;
+  /** Bounding-sphere radius: the model's size, for brush radius and camera distances. */
+  size: number;
+}
+
+export interface CameraPose {
+  position: [number, number, number];
+  target: [number, number, number];
+}
+
+export class Viewport {
+  readonly renderer: WebGLRenderer;
+  readonly camera = new PerspectiveCamera(35, 1, 0.01, 100);
+  readonly controls: OrbitControls;
+  readonly material = new PrtMaterial();
+  readonly corner = new CornerSphere();
+  readonly cursor = new BrushCursor();
+  private readonly scene = new Scene();
+  private model: { mesh: Mesh; view: ModelView } | null = null;
+  private renderQueued = false;
+  private width = 1;
+  private height = 1;
+  /** Called after every frame drawn (the app uses it to refresh the panorama lazily, tests to wait). */
+  onRendered: (() => void) | null = null;
+
+  constructor(readonly canvas: HTMLCanvasElement) {
+    // preserveDrawingBuffer: the canvas can be read back (screenshots, pixel checks) at any time.
+    this.renderer = new WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    // The shaders write display-encoded values themselves (displayTransform.glsl.ts).
+    this.renderer.outputColorSpace = LinearSRGBColorSpace;
+    const [r, g, b] = VIEWPORT_BACKGROUND_SRGB;
+    // With a linear output, the clear colour's linear components are written as they are.
+    this.renderer.setClearColor(new Color().setRGB(r / 255, g / 255, b / 255, LinearSRGBColorSpace));
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.scene.add(this.cursor.object);
+
+    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls.mouseButtons = { LEFT: MOUSE.ROTATE, MIDDLE: MOUSE.PAN, RIGHT: MOUSE.ROTATE };
+    this.controls.enableDamping = false;
+    this.controls.zoomToCursor = true;
+    this.controls.addEventListener('change', () => this.requestRender());
+
+    new ResizeObserver(() => this.resize()).observe(canvas);
+    this.resize();
+  }
+
+  /** Replaces the model; its transfer, lighting and marks are set separately. */
+  setModel(mesh: TriangleMesh): ModelView {
+    if (this.model) {
+      this.scene.remove(this.model.mesh);
+      this.model.view.geometry.dispose();
+    }
+    const geometry = new BufferGeometry();
+    geometry.setAttribute('position', new BufferAttribute(mesh.positions, 3));
+    geometry.setIndex(new BufferAttribute(mesh.indices, 1));
+    geometry.computeBoundingSphere();
+    const vertexCount = mesh.positions.length / 3;
+    const overlay = new StrokeOverlay(geometry, vertexCount);
+    const picker = new SurfacePicker(geometry);
+    const object = new Mesh(geometry, this.material);
+    object.frustumCulled = false;
+    this.scene.add(object);
+    const view = { geometry, picker, overlay, size: geometry.boundingSphere!.radius };
+    this.model = { mesh: object, view };
+    this.requestRender();
+    return view;
+  }
+
+  /** Frames the camera on the model's bounding box, seen from the front and a little above. */
+  frameModel(): void {
+    if (!this.model) return;
+    const box = new Box3().setFromBufferAttribute(this.model.view.geometry.getAttribute('position') as BufferAttribute);
+    const sphere = box.getBoundingSphere(new Sphere());
+    const radius = Math.max(sphere.radius, 1e-6);
+    const distance = (FRAMING_MARGIN * radius) / Math.sin((this.camera.fov * Math.PI) / 360);
+    const direction = new Vector3(...FRAMING_DIRECTION).normalize();
+    this.setPose({
+      target: [sphere.center.x, sphere.center.y, sphere.center.z],
+      position: sphere.center.clone().addScaledVector(direction, distance).toArray() as [number, number, number],
+    });
+  }
+
+  getPose(): CameraPose {
+    return {
+      position: this.camera.position.toArray() as [number, number, number],
+      target: this.controls.target.toArray() as [number, number, number],
+    };
+  }
+
+  setPose(pose: CameraPose): void {
+    this.camera.position.fromArray(pose.position);
+    this.controls.target.fromArray(pose.target);
+    const radius = this.model?.view.size ?? 1;
+    this.controls.minDistance = radius * 0.05;
+    this.controls.maxDistance = radius * 40;
+    this.controls.update();
+    this.requestRender();
+  }
+
+  /** Normalised device coordinates of a client (CSS pixel) position. */
+  toNdc(clientX: number, clientY: number): [number, number] {
+    const rect = this.canvas.getBoundingClientRect();
+    return [((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1];
+  }
+
+  requestRender(): void {
+    if (this.renderQueued) return;
+    this.renderQueued = true;
+    requestAnimationFrame(() => {
+      this.renderQueued = false;
+      this.render();
+    });
+  }
+
+  private render(): void {
+    this.fitClipPlanes();
+    this.renderer.setViewport(0, 0, this.width, this.height);
+    this.renderer.render(this.scene, this.camera);
+    this.corner.render(this.renderer, this.camera, this.width, this.height);
+    this.onRendered?.();
+  }
+
+  /** Near/far tight around the model wherever the camera has zoomed to (depth precision). */
+  private fitClipPlanes(): void {
+    const radius = this.model?.view.size ?? 1;
+    const centre = this.model?.view.geometry.boundingSphere?.center ?? this.controls.target;
+    const distance = this.camera.position.distanceTo(centre);
+    this.camera.near = Math.max(distance - 4 * radius, distance * 1e-3, 1e-6);
+    this.camera.far = distance + 4 * radius;
+    this.camera.updateProjectionMatrix();
+  }
+
+  private resize(): void {
+    const width = Math.max(1, this.canvas.clientWidth);
+    const height = Math.max(1, this.canvas.clientHeight);
+    if (width === this.width && height === this.height) return;
+    this.width = width;
+    this.height = height;
+    this.renderer.setSize(width, height, false);
+    this.camera.aspect = width / height;
+    this.camera.updateProjectionMatrix();
+    this.requestRender();
+  }
+}
