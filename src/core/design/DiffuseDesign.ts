@@ -14,7 +14,8 @@ import { StrokeAssignment } from '../strokes/StrokeAssignment.ts';
 import { targetsOf, type PaintTargets } from '../strokes/paintTargets.ts';
 import type { DesignLighting } from './DesignLighting.ts';
 import { defaultLighting } from './shading.ts';
-import { rotateLighting, shRotation, isIdentityRotation } from './lightingRotation.ts';
+import { rotateLighting, isIdentityRotation } from './lightingRotation.ts';
+import { shRotationMatrix, rotateSHVectorTransposed } from '../rotation/shRotation.ts';
 
 export class DiffuseDesign {
   private strokes: Stroke[] = [];
@@ -28,7 +29,7 @@ export class DiffuseDesign {
    */
   private bands: number;
   private equations: NormalEquations;
-  /** Per stroke: (M(q_s))ᵀ as n×n row-major, or null for the identity. */
+  /** Per stroke: M(q_s) (n×n row-major, block-diagonal), or null for the identity. */
   private frames: (Float64Array | null)[] = [];
   private rotatedRow: Float64Array;
   private albedo: Vec3;
@@ -135,11 +136,7 @@ export class DiffuseDesign {
 
   private frameOf(stroke: Stroke): Float64Array | null {
     if (!stroke.rotation || isIdentityRotation(stroke.rotation)) return null;
-    const m = shRotation(this.bands, stroke.rotation);
-    const n = this.bands * this.bands;
-    const transposed = new Float64Array(n * n);
-    for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) transposed[j * n + i] = m[i * n + j];
-    return transposed;
+    return shRotationMatrix(this.bands, stroke.rotation);
   }
 
   /** Adds (sign +1) or removes (−1) vertex v's row with stroke `index`'s target. */
@@ -153,13 +150,7 @@ export class DiffuseDesign {
     let row: ArrayLike<number> = this.transfer;
     let offset = v * this.stride;
     if (frame) {
-      const n = this.bands * this.bands;
-      for (let i = 0; i < n; i++) {
-        let s = 0;
-        for (let j = 0; j < n; j++) s += frame[i * n + j] * this.transfer[offset + j];
-        this.rotatedRow[i] = s;
-      }
-      row = this.rotatedRow;
+      row = rotateSHVectorTransposed(frame, this.transfer, this.bands, offset, this.rotatedRow);
       offset = 0;
     }
     if (sign > 0) this.equations.add(row, offset, r, g, b);
