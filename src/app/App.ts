@@ -1,6 +1,8 @@
-// The application: wires the page's controls, the viewport, the brush, undo/redo, files and
-// autosave around one DesignEngine. Every edit makes a new DesignState, pushed on the history,
-// shown by the engine and autosaved.
+// The application: wires the page's controls, the viewport, the tools, the stroke list, undo/redo,
+// files and autosave around one DesignEngine. Every change to the design is a DesignEdit applied
+// to the DesignDocument (one undo step), shown by the engine and autosaved. Live changes (a stroke
+// being painted, recoloured in the picker or dragged) are shown without touching the document and
+// become one step when they end.
 
 import { serializeSession, parseSession } from '../core/formats/sessionFile.ts';
 import type { Session, Stroke, Vec3 } from '../core/formats/Session.ts';
@@ -8,8 +10,9 @@ import { Viewport } from '../render/Viewport.ts';
 import type { SurfaceHit } from '../render/SurfacePicker.ts';
 import { targetRadianceFromPick } from './colorPick.ts';
 import { DesignEngine, type SolveReport } from './DesignEngine.ts';
-import { freshStrokeId, withSession, withStrokes, type DesignState, type LoadedModel } from './DesignState.ts';
-import { History } from './History.ts';
+import { freshStrokeId, type DesignState, type LoadedModel } from './DesignState.ts';
+import { DesignDocument, applyEdit, type DesignEdit } from './DesignDocument.ts';
+import { isHidden, recoloured, renamed, strokeUi, withHidden, withUi } from './strokeUi.ts';
 import { TransferService } from './TransferService.ts';
 import { saveModel, saveSessionText } from './autosave.ts';
 import { bindKeys } from './keyboard.ts';
@@ -19,16 +22,24 @@ import {
   BUILTIN_PREFIX, builtinModel, defaultState, namesModel, restoreAutosave, sessionOn, stateFromSessionUrl, type PendingSession,
 } from './sessionLoading.ts';
 import { DiffuseBrushTool } from './tools/DiffuseBrushTool.ts';
+import { SelectStrokeTool } from './tools/SelectStrokeTool.ts';
+import { StrokeDrag } from './tools/StrokeDrag.ts';
+import { StrokeList } from './ui/StrokeList.ts';
 import { findControls, localiseShortcuts, shareLabelTooltips } from './ui/dom.ts';
 import { HelpOverlay } from './ui/HelpOverlay.ts';
 import { Panorama } from './ui/Panorama.ts';
 import { StatusBar } from './ui/StatusBar.ts';
 import { bindFileDrop } from './ui/fileDrop.ts';
-import { Panel, describeMesh } from './ui/Panel.ts';
+import { Panel, describeMesh, type EditPhase } from './ui/Panel.ts';
 
 const DEFAULT_SAMPLES = 1024;
 
 const plural = (n: number, word: string) => `${n.toLocaleString('en')} ${word}${n === 1 ? '' : 's'}`;
+
+type Tool = 'diffuse' | 'select' | null;
+
+/** Whether two strokes would be saved the same (edits that change nothing add no undo step). */
+const sameStroke = (a: Stroke, b: Stroke) => JSON.stringify(a) === JSON.stringify(b);
 
 export class App {
   private readonly ui = findControls();
@@ -38,7 +49,18 @@ export class App {
   private readonly panorama = new Panorama(this.ui.panorama);
   private readonly help = new HelpOverlay(this.ui.help, this.ui.helpList, this.ui.helpClose);
   private readonly brush: DiffuseBrushTool;
-  private history: History<DesignState> | null = null;
+  private readonly selectTool: SelectStrokeTool;
+  private readonly strokeList: StrokeList;
+  private doc: DesignDocument | null = null;
+  private tool: Tool = 'diffuse';
+  /** Id of the selected stroke (Select stroke tool), or null. */
+  private selected: string | null = null;
+  /** The picked colour of the stroke being painted, kept on it (strokeUi.ts). */
+  private paintUi: { hex: string; intensity: number; exposure: number } | null = null;
+  /** A live state on screen but not in the document (recolour in the picker, drag), and its frame. */
+  private preview: DesignState | null = null;
+  private previewQueued = false;
+  private drag: StrokeDrag | null = null;
   private pending: PendingSession | null = null;
   /** The opened model whose files are in IndexedDB. */
   private storedModel: LoadedModel | null = null;
@@ -64,7 +86,10 @@ export class App {
       paintBlocker: () => this.paintBlocker(),
       pick: (x, y) => this.pick(x, y),
       radius: () => this.brushRadiusModelUnits(),
-      color: () => this.brushTarget(),
+      color: () => {
+        this.paintUi = { hex: this.prefs.brushColor, intensity: this.prefs.brushIntensity, exposure: this.prefs.exposure };
+        return this.brushTarget();
+      },
       rotation: () => {
         const q = this.state?.session.rotation;
         return q && Math.abs(q[3]) < 1 ? [...q] : undefined; // CONTRACT.md: strokes count in the frame they were painted in
@@ -74,6 +99,23 @@ export class App {
       strokeEnded: (stroke, reason) => this.strokeEnded(stroke, reason),
       hover: (hit) => this.hover(hit),
     });
+    this.selectTool = new SelectStrokeTool(this.ui.viewportWrap, this.ui.canvas, {
+      pick: (x, y) => this.pick(x, y),
+      strokeAt: (hit) => this.engine.strokeAt(hit.point),
+      select: (id) => this.select(id),
+      dragStart: (id, press) => this.dragStart(id, press),
+      dragMove: (x, y) => this.dragMove(x, y),
+      dragEnd: (keep) => this.dragEnd(keep),
+      hover: (over) => this.ui.viewportWrap.classList.toggle('over-stroke', over),
+    });
+    this.strokeList = new StrokeList(this.ui.strokeList, this.ui.strokeListEmpty, {
+      select: (id) => this.select(id),
+      rename: (id, name) => this.editStroke(id, (s) => renamed(s, name), (s) => `Renamed the stroke to "${strokeUi(s).name}".`),
+      setHidden: (id, hidden) => this.editStroke(id, (s) => withHidden(s, hidden), (s) =>
+        hidden ? `Hid ${strokeUi(s).name}: it takes no part in the solve until shown again.` : `Showing ${strokeUi(s).name} again.`),
+      move: (id, to) => void this.commit({ kind: 'moveStroke', id, to }),
+      remove: (id) => this.deleteStroke(id),
+    });
     this.engine.onSolved = (report) => this.solved(report);
     this.engine.onReadyChanged = (ready) => {
       this.ui.canvas.dataset.ready = String(ready);
@@ -81,10 +123,12 @@ export class App {
     };
     this.panel = new Panel(this.ui, this.prefs, {
       setPref: (key, value) => this.setPref(key, value),
-      editSession: (change) => {
+      editSession: (make) => {
         const state = this.state;
-        if (state) void this.edit(withSession(state, change(state.session)));
+        if (state) void this.commit(make(state.session));
       },
+      brushColor: (hex, phase) => this.brushInput({ hex }, phase),
+      brushIntensity: (intensity, phase) => this.brushInput({ intensity }, phase),
     });
     this.applyDisplayPrefs();
     this.bindToolbar();
@@ -93,11 +137,17 @@ export class App {
       redo: () => this.redo(),
       saveSession: () => this.saveSession(),
       escape: () => {
+        if (this.selectTool.cancel()) return;
         if (this.status.cancelRunning()) return;
         if (this.help.open) this.help.toggle(false);
-        else this.setTool(false);
+        else if (this.selected) this.select(null);
+        else this.setTool(null);
       },
-      diffuseBrush: () => this.setTool(true),
+      diffuseBrush: () => this.setTool('diffuse'),
+      selectStroke: () => this.setTool('select'),
+      deleteSelected: () => {
+        if (this.selected) this.deleteStroke(this.selected);
+      },
       scaleBrush: (factor) => this.scaleBrush(factor),
       openModel: () => this.ui.modelFile.click(),
       exportEnvironment: () => this.exportEnvironment(),
@@ -109,8 +159,9 @@ export class App {
     localiseShortcuts(document);
   }
 
+  /** The design as the document has it (a live preview may be on screen instead). */
   private get state(): DesignState | null {
-    return this.history?.current ?? null;
+    return this.doc?.state ?? null;
   }
 
   /** Opens `?session=URL`, else the autosave, else the bunny under the default light. */
@@ -138,7 +189,7 @@ export class App {
       } else if (restored.kind === 'corrupt') notice ??= { text: restored.message, error: true };
     }
     initial ??= defaultState(this.defaultSamples);
-    this.history = new History(initial);
+    this.doc = new DesignDocument(initial);
     const pose = this.prefs.camera?.model === initial.session.mesh ? this.prefs.camera.pose : null;
     const shown = this.show(initial, { solve: true, frame: !pose });
     if (pose) this.viewport.setPose(pose);
@@ -150,30 +201,64 @@ export class App {
 
   // ——— state changes ———
 
-  /** Records an edit and shows it. */
-  private edit(next: DesignState): Promise<void> {
-    this.history!.push(next);
-    return this.show(next, { solve: this.prefs.immediate, frame: true });
+  /**
+   * Applies `edit` to the document (one undo step) and shows the result. An edit that changes
+   * nothing records nothing, but puts the document's state back on screen over any live preview.
+   */
+  private commit(edit: DesignEdit): Promise<void> {
+    const doc = this.doc;
+    if (!doc) return Promise.resolve();
+    let next: DesignState | null;
+    try {
+      next = doc.apply(edit);
+    } catch (error) {
+      this.status.error((error as Error).message);
+      return Promise.resolve();
+    }
+    if (!next && this.engine.state === doc.state && !this.preview) return Promise.resolve();
+    return this.show(next ?? doc.state, { solve: this.prefs.immediate, frame: true });
   }
 
   private show(state: DesignState, options: { solve: boolean; frame: boolean }): Promise<void> {
+    this.preview = null;
     this.panel.showSession(state.session);
     this.panel.showModel(state.model);
+    this.showStrokes(state);
     this.updateHistoryButtons();
     this.autosave(state);
     return this.engine.apply(state, options).catch((error: Error) => this.status.error(error.message));
   }
 
+  /** The stroke list and selection for `state` (a selected stroke that is gone is deselected). */
+  private showStrokes(state: DesignState): void {
+    this.strokeList.show(state.session.strokes);
+    if (this.selected && !state.session.strokes.some((s) => s.id === this.selected)) this.select(null);
+    else this.showBrushInputs();
+  }
+
   private undo(): void {
-    if (this.brush.drawing) return;
-    const state = this.history?.undo();
+    if (this.brush.drawing || this.selectTool.dragging) return;
+    const state = this.doc?.undo();
     if (state) void this.show(state, { solve: this.prefs.immediate, frame: true }).then(() => this.status.show('Undone.'));
   }
 
   private redo(): void {
-    if (this.brush.drawing) return;
-    const state = this.history?.redo();
+    if (this.brush.drawing || this.selectTool.dragging) return;
+    const state = this.doc?.redo();
     if (state) void this.show(state, { solve: this.prefs.immediate, frame: true }).then(() => this.status.show('Redone.'));
+  }
+
+  /** Shows a state that is not (yet) in the document, at most once per animation frame. */
+  private showPreview(state: DesignState): void {
+    this.preview = state;
+    this.strokeList.show(state.session.strokes);
+    if (this.previewQueued) return;
+    this.previewQueued = true;
+    requestAnimationFrame(() => {
+      this.previewQueued = false;
+      const preview = this.preview;
+      if (preview) void this.engine.apply(preview, { solve: this.prefs.immediate }).catch((error: Error) => this.status.error(error.message));
+    });
   }
 
   private autosave(state: DesignState): void {
@@ -186,8 +271,8 @@ export class App {
   }
 
   private updateHistoryButtons(): void {
-    this.ui.undo.disabled = !this.history?.canUndo;
-    this.ui.redo.disabled = !this.history?.canRedo;
+    this.ui.undo.disabled = !this.doc?.canUndo;
+    this.ui.redo.disabled = !this.doc?.canRedo;
   }
 
   // ——— painting ———
@@ -220,9 +305,11 @@ export class App {
       this.status.show(reason === 'refused' ? this.paintBlocker() ?? '' : 'That stroke missed the model: start it on the surface.');
       return;
     }
-    const next = withStrokes(state, [...state.session.strokes, stroke]);
-    this.history!.push(next);
+    const ui = this.paintUi;
+    const kept = ui ? withUi(stroke, { hex: ui.hex, intensity: ui.intensity, exposure: ui.exposure === 0 ? undefined : ui.exposure }) : stroke;
+    const next = this.doc!.apply({ kind: 'addStroke', stroke: kept })!;
     this.engine.adoptState(next); // the design already holds the stroke: nothing to rebuild
+    this.strokeList.show(next.session.strokes);
     this.autosave(next);
     this.updateHistoryButtons();
     this.status.show(`Painted stroke ${stroke.id} (${stroke.path!.length} points).${this.prefs.immediate ? '' : ' Press Solve to update the light.'}`);
@@ -244,11 +331,149 @@ export class App {
     if (!this.engine.stale) this.ui.canvas.dataset.solves = String(++this.solves);
   }
 
-  private setTool(active: boolean): void {
-    this.brush.active = active;
-    this.ui.toolDiffuse.setAttribute('aria-pressed', String(active));
-    this.ui.viewportWrap.classList.toggle('painting', active && this.engine.ready);
-    if (!active) this.hover(null);
+  private setTool(tool: Tool): void {
+    if (tool !== 'select' && this.selected) this.select(null);
+    this.tool = tool;
+    this.brush.active = tool === 'diffuse';
+    this.selectTool.active = tool === 'select';
+    this.ui.toolDiffuse.setAttribute('aria-pressed', String(tool === 'diffuse'));
+    this.ui.toolSelect.setAttribute('aria-pressed', String(tool === 'select'));
+    this.ui.viewportWrap.classList.toggle('painting', tool === 'diffuse' && this.engine.ready);
+    this.ui.viewportWrap.classList.toggle('selecting', tool === 'select');
+    if (tool !== 'select') this.ui.viewportWrap.classList.remove('over-stroke');
+    if (tool !== 'diffuse') this.hover(null);
+  }
+
+  // ——— strokes as objects ———
+
+  /** Selects stroke `id` (the Select stroke tool comes with it), or deselects (null). */
+  private select(id: string | null): void {
+    if (id === this.selected) return;
+    this.endLiveRecolour();
+    this.selected = id;
+    if (id && this.tool !== 'select') this.setTool('select');
+    this.engine.setSelected(id);
+    this.strokeList.showSelection(id);
+    this.showBrushInputs();
+    const stroke = this.selectedStroke();
+    if (stroke) {
+      const { name } = strokeUi(stroke);
+      this.status.show(isHidden(stroke)
+        ? `Selected ${name} (hidden: show it in the stroke list to see it on the model).`
+        : `Selected ${name}: Brush color and intensity recolour it, drag it on the model to move it, Delete removes it.`);
+    }
+  }
+
+  private selectedStroke(): Stroke | null {
+    return (this.selected && this.state?.session.strokes.find((s) => s.id === this.selected)) || null;
+  }
+
+  /** Brush color and intensity show the selected stroke's, else the brush's own. */
+  private showBrushInputs(): void {
+    const stroke = this.selectedStroke();
+    const { ui } = this;
+    if (stroke) {
+      const picked = strokeUi(stroke);
+      ui.brushColor.value = picked.hex;
+      ui.brushIntensity.value = String(picked.intensity);
+      ui.brushTarget.textContent = `Editing ${picked.name} (Esc: deselect)`;
+    } else {
+      ui.brushColor.value = this.prefs.brushColor;
+      ui.brushIntensity.value = String(this.prefs.brushIntensity);
+      ui.brushTarget.textContent = 'For new strokes.';
+    }
+    ui.brushIntensity.setAttribute('aria-invalid', 'false');
+    ui.brushTarget.classList.toggle('editing', stroke !== null);
+  }
+
+  /** Brush color / intensity moved: the brush's preference, or a live recolour of the selection. */
+  private brushInput(change: { hex?: string; intensity?: number }, phase: EditPhase): void {
+    const stroke = this.selectedStroke();
+    if (!stroke) {
+      if (change.hex !== undefined) this.setPref('brushColor', change.hex);
+      if (change.intensity !== undefined) this.setPref('brushIntensity', change.intensity);
+      return;
+    }
+    const next = recoloured(stroke, change.hex !== undefined ? { hex: change.hex, intensity: this.previewIntensity(stroke) } : { hex: this.ui.brushColor.value, intensity: change.intensity });
+    if (phase === 'input') this.showPreview(applyEdit(this.state!, { kind: 'updateStroke', stroke: next }));
+    else if (sameStroke(next, stroke)) void this.commit({ kind: 'updateStroke', stroke });
+    else void this.commit({ kind: 'updateStroke', stroke: next }).then(() => this.status.show(`Recoloured ${strokeUi(next).name}.`));
+  }
+
+  /** The intensity field's value while it is valid, else the stroke's own. */
+  private previewIntensity(stroke: Stroke): number {
+    const value = Number(this.ui.brushIntensity.value);
+    return this.ui.brushIntensity.value.trim() !== '' && Number.isFinite(value) && value >= 0 ? value : strokeUi(stroke).intensity;
+  }
+
+  /** A recolour still being dragged in the picker when the selection changes: keep what it shows. */
+  private endLiveRecolour(): void {
+    const stroke = this.selectedStroke();
+    const shown = this.preview?.session.strokes.find((s) => s.id === this.selected);
+    if (stroke && shown && !this.selectTool.dragging && !sameStroke(stroke, shown)) void this.commit({ kind: 'updateStroke', stroke: shown });
+  }
+
+  private editStroke(id: string, change: (stroke: Stroke) => Stroke, message: (stroke: Stroke) => string): void {
+    const stroke = this.state?.session.strokes.find((s) => s.id === id);
+    if (!stroke) return;
+    const next = change(stroke);
+    if (sameStroke(next, stroke)) {
+      this.strokeList.show([...this.state!.session.strokes]); // puts a name edited back to the same text
+      return;
+    }
+    void this.commit({ kind: 'updateStroke', stroke: next }).then(() => this.status.show(message(next)));
+  }
+
+  private deleteStroke(id: string): void {
+    const stroke = this.state?.session.strokes.find((s) => s.id === id);
+    if (!stroke || this.selectTool.dragging) return;
+    void this.commit({ kind: 'deleteStroke', id }).then(() => this.status.show(`Deleted ${strokeUi(stroke).name}. Undo brings it back.`));
+  }
+
+  private dragStart(id: string, press: { hit: SurfaceHit; clientX: number; clientY: number }): boolean {
+    const stroke = this.state?.session.strokes.find((s) => s.id === id);
+    const view = this.engine.view;
+    if (!stroke || !view || !this.state) return false;
+    const refusal = StrokeDrag.refusal(stroke);
+    if (refusal) {
+      this.status.show(refusal);
+      return false;
+    }
+    try {
+      this.drag = new StrokeDrag(this.state.model.mesh, stroke, press, this.viewport.camera, this.ui.canvas.getBoundingClientRect());
+    } catch (error) {
+      this.status.error(`Cannot drag ${strokeUi(stroke).name}: ${(error as Error).message}`);
+      return false;
+    }
+    this.ui.viewportWrap.classList.add('dragging-stroke');
+    return true;
+  }
+
+  private dragMove(clientX: number, clientY: number): void {
+    const drag = this.drag;
+    const state = this.state;
+    if (!drag || !state) return;
+    let moved: Stroke | null;
+    try {
+      moved = drag.moveTo(clientX, clientY, (x, y) => this.pick(x, y));
+    } catch (error) {
+      this.status.error(`Drag: ${(error as Error).message}`);
+      return;
+    }
+    if (moved) this.showPreview(applyEdit(state, { kind: 'updateStroke', stroke: moved }));
+  }
+
+  private dragEnd(keep: boolean): void {
+    const drag = this.drag;
+    this.drag = null;
+    this.ui.viewportWrap.classList.remove('dragging-stroke');
+    if (!drag) return;
+    const moved = keep ? drag.result : null;
+    if (moved) void this.commit({ kind: 'updateStroke', stroke: moved }).then(() => this.status.show(`Moved ${strokeUi(moved).name}. Undo puts it back.`));
+    else {
+      void this.commit({ kind: 'updateStroke', stroke: drag.original }); // back on screen as it was
+      if (!keep) this.status.show('Drag cancelled.');
+    }
   }
 
   // ——— files ———
@@ -268,14 +493,14 @@ export class App {
     if (pending && namesModel(pending.session, model)) {
       this.pending = null;
       try {
-        await this.edit(sessionOn(pending.session, model, pending.fileName));
+        await this.commit({ kind: 'replace', state: sessionOn(pending.session, model, pending.fileName) });
         this.status.show(`Opened ${pending.fileName} on ${model.ref}.`);
       } catch (error) {
         this.status.error((error as Error).message);
       }
       return;
     }
-    await this.edit({ model, session: { ...current.session, mesh: model.ref, strokes: [], rotation: [0, 0, 0, 1] } });
+    await this.commit({ kind: 'replace', state: { model, session: { ...current.session, mesh: model.ref, strokes: [], rotation: [0, 0, 0, 1] } } });
     if (this.engine.ready) this.status.show(`Opened ${model.ref}: ${describeMesh(model)}. Undo brings the previous model back.`);
   }
 
@@ -290,8 +515,8 @@ export class App {
       return;
     }
     try {
-      if (session.mesh.startsWith(BUILTIN_PREFIX)) await this.edit(sessionOn(session, builtinModel(session.mesh), file.name));
-      else if (namesModel(session, current.model)) await this.edit(sessionOn(session, current.model, file.name));
+      if (session.mesh.startsWith(BUILTIN_PREFIX)) await this.commit({ kind: 'replace', state: sessionOn(session, builtinModel(session.mesh), file.name) });
+      else if (namesModel(session, current.model)) await this.commit({ kind: 'replace', state: sessionOn(session, current.model, file.name) });
       else {
         this.pending = { session, fileName: file.name };
         this.status.show(`${file.name} is painted on "${baseName(session.mesh)}": open that model file (Open model) to apply it.`);
@@ -330,7 +555,8 @@ export class App {
 
   private bindToolbar(): void {
     const { ui } = this;
-    ui.toolDiffuse.addEventListener('click', () => this.setTool(true));
+    ui.toolDiffuse.addEventListener('click', () => this.setTool('diffuse'));
+    ui.toolSelect.addEventListener('click', () => this.setTool('select'));
     ui.openModel.addEventListener('click', () => ui.modelFile.click());
     ui.modelFile.addEventListener('change', () => {
       const files = [...(ui.modelFile.files ?? [])];

@@ -1,9 +1,10 @@
 // Brings the viewport in line with a design state: the model on screen, its transfer (fetched or
 // computed, with progress), the DiffuseDesign that turns strokes into lighting, and the lighting
 // in every view (model, corner sphere, panorama). While a model's transfer is being computed it is
-// shown under the exact unshadowed transfer, and painting waits.
+// shown under the exact unshadowed transfer, and painting waits. Hidden strokes (strokeUi.ts) are
+// left out of the design; the selected stroke is outlined on the surface.
 
-import type { Stroke } from '../core/formats/Session.ts';
+import type { Stroke, SurfacePoint } from '../core/formats/Session.ts';
 import type { TransferOptions } from '../core/prt/transferOptions.ts';
 import type { DesignLighting } from '../core/design/DesignLighting.ts';
 import { DiffuseDesign } from '../core/design/DiffuseDesign.ts';
@@ -14,6 +15,8 @@ import type { ModelView, Viewport } from '../render/Viewport.ts';
 import { transferCovers, transferOptionsOf, type DesignState, type LoadedModel } from './DesignState.ts';
 import type { TransferService } from './TransferService.ts';
 import type { StatusBar } from './ui/StatusBar.ts';
+import { strokeIndexAt } from './strokePicking.ts';
+import { visibleStrokes } from './strokeUi.ts';
 
 export interface SolveReport {
   lighting: DesignLighting;
@@ -29,6 +32,10 @@ export class DesignEngine {
   stale = false;
   view: ModelView | null = null;
   private design: DiffuseDesign | null = null;
+  /** The strokes the design holds, in its order: the state's visible strokes, then a live one. */
+  private visible: Stroke[] = [];
+  /** Id of the stroke outlined as selected, or null. */
+  private selected: string | null = null;
   private transfer: { model: LoadedModel; options: TransferOptions } | null = null;
   private pending: { model: LoadedModel; options: TransferOptions; abort: AbortController; done: Promise<void> } | null = null;
   /** After every solve, and when the lighting goes out of date (deferred mode). */
@@ -69,7 +76,7 @@ export class DesignEngine {
 
     if (serves(this.transfer) && this.design) {
       this.design.setAlbedo(next.session.material.albedo);
-      if (!previous || previous.session.strokes !== next.session.strokes) this.design.setStrokes(next.session.strokes);
+      if (!previous || previous.session.strokes !== next.session.strokes) this.setDesignStrokes(next.session.strokes);
       if (options.solve) this.solve();
       else this.markStale();
       return;
@@ -99,8 +106,8 @@ export class DesignEngine {
       this.transfer = { model, options: want };
       this.viewport.material.setTransfer(transfer, want.bands, model.mesh.positions.length / 3);
       const design = new DiffuseDesign(model.mesh, transfer, want.bands, state.session.material.albedo);
-      design.setStrokes(state.session.strokes);
       this.setDesign(design);
+      this.setDesignStrokes(state.session.strokes);
       const seconds = ((performance.now() - started) / 1000).toFixed(1);
       this.status.show(source === 'computed' ? `Light transport ready (${seconds} s). Paint on the model.` : 'Ready. Paint on the model.');
       this.solve();
@@ -125,6 +132,9 @@ export class DesignEngine {
   updateLiveStroke(stroke: Stroke, solve: boolean): void {
     if (!this.design) return;
     this.design.updateLastStroke(stroke);
+    const last = this.visible.length - 1;
+    if (last >= 0 && this.visible[last].id === stroke.id) this.visible[last] = stroke;
+    else this.visible.push(stroke);
     if (solve) this.solve();
     else this.markStale();
   }
@@ -132,6 +142,27 @@ export class DesignEngine {
   /** The live stroke became part of `next` (same strokes the design already has). */
   adoptState(next: DesignState): void {
     this.state = next;
+    this.visible = visibleStrokes(next.session.strokes);
+  }
+
+  /** Outlines stroke `id` on the surface (null: none). */
+  setSelected(id: string | null): void {
+    if (id === this.selected) return;
+    this.selected = id;
+    this.refreshMarks();
+    this.viewport.requestRender();
+  }
+
+  /** Id of the (visible) stroke painting the surface at `point`, or null. */
+  strokeAt(point: SurfacePoint): string | null {
+    if (!this.design || !this.state) return null;
+    const index = strokeIndexAt(this.state.model.mesh, this.design.targets(), point);
+    return index >= 0 ? this.visible[index].id : null;
+  }
+
+  /** How many vertices the selected stroke paints now (0 when hidden, overruled or none). */
+  get selectedVertexCount(): number {
+    return this.view?.overlay.selectedVertexCount ?? 0;
   }
 
   /** Solves the lighting from the painted strokes and shows it. */
@@ -167,7 +198,13 @@ export class DesignEngine {
   }
 
   private refreshMarks(): void {
-    this.view?.overlay.update(this.design ? this.design.targets() : null);
+    const selected = this.selected === null ? -1 : this.visible.findIndex((s) => s.id === this.selected);
+    this.view?.overlay.update(this.design ? this.design.targets() : null, selected);
+  }
+
+  private setDesignStrokes(strokes: readonly Stroke[]): void {
+    this.visible = visibleStrokes(strokes);
+    this.design?.setStrokes(this.visible);
   }
 
   private setDesign(design: DiffuseDesign | null): void {

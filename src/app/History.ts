@@ -1,5 +1,6 @@
-// Snapshot undo/redo: the design is small (strokes, material, settings), so each edit stores the
-// whole state it produced. States are treated as immutable; the history never copies them.
+// Snapshot undo/redo: each edit stores the whole state it produced, and states share what an
+// edit did not change (DesignDocument.ts), so a step costs little. States are treated as
+// immutable; the history never copies them. Unlimited by default (a limit drops the oldest).
 
 export class History<T> {
   private readonly past: T[] = [];
@@ -7,7 +8,7 @@ export class History<T> {
 
   constructor(
     private present: T,
-    private readonly limit = 200,
+    private readonly limit = Infinity,
   ) {}
 
   get current(): T {

@@ -1,14 +1,17 @@
 // The keyboard shortcuts (listed for the user in ui/HelpOverlay.ts). Letters do nothing while a
-// text or number field has the focus; Ctrl (⌘ on macOS) combinations work everywhere but in
-// fields, where Ctrl+Z belongs to the field.
+// text or number field has the focus (a stroke's name, the intensity); Ctrl (⌘ on macOS)
+// combinations work everywhere but in fields, where Ctrl+Z belongs to the field.
 
 export interface KeyActions {
   undo(): void;
   redo(): void;
   saveSession(): void;
-  /** Esc: cancel a computation, else close the help, else put the brush down. */
+  /** Esc: cancel a drag or a computation, else close the help, else deselect, else put the tool down. */
   escape(): void;
   diffuseBrush(): void;
+  selectStroke(): void;
+  /** Delete / Backspace: delete the selected stroke. */
+  deleteSelected(): void;
   /** `[` (factor < 1) and `]` (factor > 1). */
   scaleBrush(factor: number): void;
   openModel(): void;
@@ -38,6 +41,8 @@ export function bindKeys(actions: KeyActions): void {
     else if (e.key === 'Escape') actions.escape();
     else if (mod || e.altKey || typing) handled = false;
     else if (key === 'b') actions.diffuseBrush();
+    else if (key === 'v') actions.selectStroke();
+    else if (e.key === 'Delete' || e.key === 'Backspace') actions.deleteSelected();
     else if (e.key === '[' || e.key === ']') actions.scaleBrush(e.key === ']' ? BRUSH_SCALE_STEP : 1 / BRUSH_SCALE_STEP);
     else if (key === 'o') actions.openModel();
     else if (key === 'e') actions.exportEnvironment();

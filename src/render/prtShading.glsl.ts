@@ -2,7 +2,9 @@
 // vertex's outgoing radiance is albedo ⊙ Σᵢ Tᵢ cᵢ, with Tᵢ fetched from the packed transfer
 // texture (transferTexture.ts) by gl_VertexID and cᵢ a vec3 uniform array of MAX_SH_BANDS² entries
 // (zero past the solved bands). The fragment shader applies the display transform and, with
-// "Show strokes", hatches painted vertices in their target colour.
+// "Show strokes", hatches painted vertices in their target colour; the selected stroke's region
+// gets a light cross-hatch and an outline along the 0.5 level of its interpolated mark, about
+// two pixels wide whatever the zoom (fwidth), shown even when strokes are not.
 
 import { MAX_SH_BANDS, shCount } from '../core/sh/basis.ts';
 import { displayTransformGlsl } from './displayTransform.glsl.ts';
@@ -20,8 +22,10 @@ uniform int uTexelsPerVertex;
 uniform vec3 uLighting[${LIGHTING_UNIFORM_LENGTH}];
 uniform vec3 uAlbedo;
 in vec4 paintMark; // rgb: painted target radiance, a: 1 where a stroke paints this vertex
+in float selectMark; // 1 where the selected stroke paints this vertex
 out vec3 vRadiance;
 out vec4 vMark;
+out float vSelect;
 void main() {
   vec3 sum = vec3(0.0);
   int first = gl_VertexID * uTexelsPerVertex;
@@ -33,6 +37,7 @@ void main() {
   }
   vRadiance = uAlbedo * sum;
   vMark = paintMark;
+  vSelect = selectMark;
   gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
 }
 `;
@@ -44,14 +49,23 @@ ${displayTransformGlsl}
 uniform bool uShowStrokes;
 in vec3 vRadiance;
 in vec4 vMark;
+in float vSelect;
 out vec4 fragColor;
+const vec3 SELECTION = vec3(0.55, 0.95, 1.0); // display-encoded: a light cyan no stroke colour hides
 void main() {
   vec3 color = displayTransform(vRadiance);
+  float selectWidth = fwidth(vSelect); // outside any branch: derivatives need uniform control flow
   if (uShowStrokes && vMark.a > 0.5) {
     float s = fract((gl_FragCoord.x + gl_FragCoord.y) / 9.0);
     vec3 stroke = displayTransform(vMark.rgb / max(vMark.a, 1e-6));
     if (s < 0.16) color = mix(color, vec3(0.05), 0.85);
     else if (s < 0.5) color = stroke;
+  }
+  if (vSelect > 0.0) {
+    float across = fract((gl_FragCoord.x - gl_FragCoord.y) / 7.0);
+    if (vSelect >= 0.5 && across < 0.22) color = mix(color, SELECTION, 0.7);
+    float edge = abs(vSelect - 0.5) / max(selectWidth, 1e-6);
+    color = mix(color, SELECTION, 1.0 - smoothstep(0.6, 1.4, edge));
   }
   fragColor = vec4(color, 1.0);
 }

@@ -4,8 +4,12 @@ import { shortcutText } from './dom.ts';
 
 export const SHORTCUTS: readonly [keys: string, what: string][] = [
   ['B', 'Diffuse brush'],
+  ['V', 'Select stroke'],
   ['[  ]', 'Smaller / larger brush'],
   ['Left-drag', 'Paint with the active brush'],
+  ['Click a stroke', 'Select it (Select stroke); Brush color and intensity then recolour it'],
+  ['Drag a stroke', 'Slide it over the surface (Select stroke; a left-drag elsewhere orbits)'],
+  ['Delete, Backspace', 'Delete the selected stroke'],
   ['Right-drag, Alt+left-drag', 'Orbit the camera'],
   ['Middle-drag, Shift+right-drag', 'Pan'],
   ['Wheel', 'Zoom'],
@@ -15,7 +19,7 @@ export const SHORTCUTS: readonly [keys: string, what: string][] = [
   ['O', 'Open model'],
   ['E', 'Export environment'],
   ['F', 'Frame the model'],
-  ['Esc', 'Cancel a computation / stop painting tool / close this'],
+  ['Esc', 'Cancel a drag or computation / close this / deselect / put the tool down'],
   ['?', 'Show or hide this help'],
 ];
 

@@ -1,8 +1,11 @@
 // The right-hand panel: brush, lighting, material and light-transport controls. Preferences go
-// back through `setPref`; design settings become session edits (undoable, autosaved). The panel
-// shows what the current state says after every undo, redo or file opened.
+// back through `setPref`; design settings become design edits (undoable, autosaved). The brush
+// colour and intensity go to the host, which either keeps them as preferences or, with a stroke
+// selected, recolours it: live on `input`, one undo step on `change`. The panel shows what the
+// current state says after every undo, redo or file opened.
 
 import type { Session } from '../../core/formats/Session.ts';
+import type { DesignEdit } from '../DesignDocument.ts';
 import { triangleCount, vertexCount } from '../../core/mesh/TriangleMesh.ts';
 import { albedoFromHex, hexFromAlbedo } from '../colorPick.ts';
 import type { LoadedModel } from '../DesignState.ts';
@@ -11,9 +14,14 @@ import type { Prefs } from '../prefs.ts';
 import { BUILTIN_PREFIX } from '../sessionLoading.ts';
 import type { Controls } from './dom.ts';
 
+/** `input`: the value is being dragged or typed; `change`: the user settled on it. */
+export type EditPhase = 'input' | 'change';
+
 export interface PanelHandlers {
   setPref<K extends keyof Prefs>(key: K, value: Prefs[K]): void;
-  editSession(change: (session: Session) => Partial<Session>): void;
+  editSession(edit: (session: Session) => DesignEdit): void;
+  brushColor(hex: string, phase: EditPhase): void;
+  brushIntensity(value: number, phase: EditPhase): void;
 }
 
 export class Panel {
@@ -32,25 +40,27 @@ export class Panel {
     this.showPrefs(prefs);
 
     const { setPref, editSession } = handlers;
-    ui.brushColor.addEventListener('input', () => setPref('brushColor', ui.brushColor.value));
-    ui.brushIntensity.addEventListener('input', () => {
-      const value = Number(ui.brushIntensity.value);
-      const valid = ui.brushIntensity.value.trim() !== '' && Number.isFinite(value) && value >= 0;
-      ui.brushIntensity.setAttribute('aria-invalid', String(!valid));
-      if (valid) setPref('brushIntensity', value);
-    });
+    for (const phase of ['input', 'change'] as const) {
+      ui.brushColor.addEventListener(phase, () => handlers.brushColor(ui.brushColor.value, phase));
+      ui.brushIntensity.addEventListener(phase, () => {
+        const value = Number(ui.brushIntensity.value);
+        const valid = ui.brushIntensity.value.trim() !== '' && Number.isFinite(value) && value >= 0;
+        ui.brushIntensity.setAttribute('aria-invalid', String(!valid));
+        if (valid) handlers.brushIntensity(value, phase);
+      });
+    }
     ui.brushRadius.addEventListener('input', () => setPref('brushRadius', Number(ui.brushRadius.value)));
     ui.exposure.addEventListener('input', () => setPref('exposure', Number(ui.exposure.value)));
     ui.immediate.addEventListener('change', () => setPref('immediate', ui.immediate.checked));
     ui.showStrokes.addEventListener('change', () => setPref('showStrokes', ui.showStrokes.checked));
     ui.showPanorama.addEventListener('change', () => setPref('showPanorama', ui.showPanorama.checked));
 
-    ui.albedo.addEventListener('change', () => editSession((s) => ({ material: { ...s.material, albedo: albedoFromHex(ui.albedo.value) } })));
-    ui.maxBands.addEventListener('change', () => editSession((s) => ({ solver: { ...s.solver, bands: Number(ui.maxBands.value) } })));
-    ui.nonNegative.addEventListener('change', () => editSession((s) => ({ solver: { ...s.solver, nonNegative: ui.nonNegative.checked } })));
-    ui.adaptive.addEventListener('change', () => editSession((s) => ({ solver: { ...s.solver, adaptive: ui.adaptive.checked } })));
-    ui.shadows.addEventListener('change', () => editSession((s) => ({ transfer: { ...s.transfer, shadows: ui.shadows.checked } })));
-    ui.samples.addEventListener('change', () => editSession((s) => ({ transfer: { ...s.transfer, samples: Number(ui.samples.value) } })));
+    ui.albedo.addEventListener('change', () => editSession((s) => ({ kind: 'material', material: { ...s.material, albedo: albedoFromHex(ui.albedo.value) } })));
+    ui.maxBands.addEventListener('change', () => editSession((s) => ({ kind: 'solver', solver: { ...s.solver, bands: Number(ui.maxBands.value) } })));
+    ui.nonNegative.addEventListener('change', () => editSession((s) => ({ kind: 'solver', solver: { ...s.solver, nonNegative: ui.nonNegative.checked } })));
+    ui.adaptive.addEventListener('change', () => editSession((s) => ({ kind: 'solver', solver: { ...s.solver, adaptive: ui.adaptive.checked } })));
+    ui.shadows.addEventListener('change', () => editSession((s) => ({ kind: 'transfer', transfer: { ...s.transfer, shadows: ui.shadows.checked } })));
+    ui.samples.addEventListener('change', () => editSession((s) => ({ kind: 'transfer', transfer: { ...s.transfer, samples: Number(ui.samples.value) } })));
   }
 
   /** The value labels of the sliders. */
