@@ -3,13 +3,19 @@
 import os from 'node:os';
 import { prtBench } from './prt.ts';
 import { solveBench } from './solve.ts';
+import { specularBench } from './specular.ts';
+import { rotationBench } from './rotation.ts';
+import { dragBench } from './drag.ts';
 
 const log = (line: string) => console.log(line);
 log(`# Illumination Brush benchmarks — ${new Date().toISOString()}`);
 log(`# ${os.cpus()[0]?.model ?? 'unknown CPU'} × ${os.availableParallelism()}, ${(os.totalmem() / 2 ** 30).toFixed(0)} GiB, Node ${process.version}`);
-const only = process.argv[2];
+const only = process.argv[2]; // e.g. `npm run bench -- prt`
 const benches: [string, (log: (line: string) => void) => Promise<void>][] = [
   ['solve', solveBench],
+  ['rotation', rotationBench],
+  ['drag', dragBench],
+  ['specular', specularBench],
   ['prt', prtBench],
 ];
 for (const [name, bench] of benches) {
