@@ -54,16 +54,17 @@ describe('illumbrush solve and shade', () => {
       strokes: [
         { id: 'warm', kind: 'diffuse', color: [1.2, 0.7, 0.3], vertices: [0, 1, 2, 3, 4, 5, 6, 7] },
         { id: 'cool', kind: 'diffuse', color: [0.1, 0.2, 0.6], path: [{ face: 2400, bary: [0.2, 0.3, 0.5] }, { face: 2420, bary: [1, 0, 0] }], radius: 0.15 },
-        { id: 'shine', kind: 'specular', color: [3, 3, 3], eye: [0, 2, 4], vertices: [100] },
       ],
     });
     out = join(dir, 'out');
     solved = run(['solve', sessionPath, '--out', out, '--width', String(WIDTH)]);
   });
 
-  it('exits 0, reports progress and warns once that specular strokes are not solved yet', () => {
+  // Diffuse strokes only: with no specular stroke the specular light is black (cli-specular.test.ts
+  // covers the specular half).
+  it('exits 0 and reports progress on stderr', () => {
     expect(solved.status, solved.stderr).toBe(0);
-    expect(solved.lines.filter((l) => /specular/.test(l) && /not solved yet/.test(l))).toHaveLength(1);
+    expect(solved.lines.some((l) => /not solved yet/.test(l))).toBe(false);
     expect(solved.lines.some((l) => /transfer .*100%/.test(l))).toBe(true);
     for (const f of ['lighting.json', 'radiance.json', 'environment.hdr', 'diffuse.hdr', 'specular.hdr']) expect(existsSync(join(out, f))).toBe(true);
   });
@@ -100,7 +101,7 @@ describe('illumbrush solve and shade', () => {
     }
   });
 
-  it('environment.hdr (= diffuse.hdr) decodes to shToLatLong of the lighting; specular.hdr is black', () => {
+  it('environment.hdr (= diffuse.hdr) decodes to shToLatLong of the lighting; specular.hdr is black without specular strokes', () => {
     const { bands, coefficients } = readLightingFile(readFileSync(join(out, 'lighting.json'), 'utf8'));
     const environmentBytes = readFileSync(join(out, 'environment.hdr'));
     expect(Buffer.compare(environmentBytes, readFileSync(join(out, 'diffuse.hdr')))).toBe(0);
@@ -116,7 +117,7 @@ describe('illumbrush solve and shade', () => {
     expect(specular.data.every((x) => x === 0)).toBe(true);
   });
 
-  it('shade writes the shading file: the eye and each vertex\'s radiance (diffuse so far)', () => {
+  it('shade writes the shading file: the eye and each vertex\'s radiance (diffuse only here)', () => {
     const shadePath = join(dir, 'shade', 'view.json');
     const r = run(['shade', sessionPath, '--eye', '-1.5,2,4', '--out', shadePath]);
     expect(r.status, r.stderr).toBe(0);

@@ -1,10 +1,11 @@
 // `illumbrush shade SESSION --eye X,Y,Z --out FILE.json` (CONTRACT.md): each vertex's total
-// outgoing radiance towards the eye. Only diffuse light is designed so far, and diffuse radiance
-// does not depend on the eye, so this is the diffuse radiance; the specular term joins it when
-// specular light is designed.
+// outgoing radiance towards the eye — the diffuse radiance (view-independent) plus the specular
+// radiance reflected towards the eye from the designed cube map, as the viewport shades it
+// (src/core/specular/specularShading.ts).
 
 import type { Vec3 } from '../core/formats/Session.ts';
 import { shadingFile } from '../core/formats/outputFiles.ts';
+import { specularRadianceFromSources } from '../core/specular/specularShading.ts';
 import { loadDesignInput } from './loadInput.ts';
 import { checkSupported, runDesign } from './designPipeline.ts';
 import { jsonText, writeOutputFile } from './writeOutput.ts';
@@ -13,7 +14,9 @@ import { note } from './progress.ts';
 export async function shadeCommand(sessionPath: string, eye: Vec3, outFile: string): Promise<void> {
   const input = await loadDesignInput(sessionPath);
   checkSupported(input);
-  const { radiance } = await runDesign(input);
+  const { radiance: diffuse, specular } = await runDesign(input);
+  const radiance = specularRadianceFromSources(input.mesh, specular.sources, specular.material, eye, specular.rotation);
+  for (let k = 0; k < radiance.length; k++) radiance[k] += diffuse[k];
   await writeOutputFile(outFile, jsonText(shadingFile(eye, radiance)));
   note(`wrote ${outFile} (${radiance.length / 3} vertices)`);
 }

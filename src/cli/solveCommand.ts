@@ -1,8 +1,11 @@
-// `illumbrush solve SESSION --out DIR [--width W]` (CONTRACT.md).
+// `illumbrush solve SESSION --out DIR [--width W]` (CONTRACT.md). specular.hdr is the specular
+// cube map as a lat-long image with the session rotation applied (L′(ω) = L(R⁻¹ω), the lookup
+// direction rotated); environment.hdr is the diffuse SH image plus it, pixel by pixel.
 
 import { join } from 'node:path';
 import { shToLatLong } from '../core/sh/latlong.ts';
 import { encodeRGBE } from '../core/formats/rgbe.ts';
+import { cubeToLatLong } from '../core/specular/cubeLatLong.ts';
 import { lightingFile, radianceFile } from '../core/formats/outputFiles.ts';
 import { loadDesignInput } from './loadInput.ts';
 import { checkSupported, runDesign } from './designPipeline.ts';
@@ -13,12 +16,10 @@ export async function solveCommand(sessionPath: string, outDir: string, width: n
   const input = await loadDesignInput(sessionPath);
   checkSupported(input);
   await ensureDirectory(outDir, '--out');
-  const { lighting, radiance } = await runDesign(input);
+  const { lighting, radiance, specular: specularLight } = await runDesign(input);
   const height = width / 2;
   const diffuse = shToLatLong(lighting.coefficients, lighting.bands, width);
-  // Specular light is not designed yet: its part of the environment is black, so the whole
-  // environment is the diffuse part.
-  const specular = new Float32Array(diffuse.length);
+  const specular = cubeToLatLong(specularLight.cube, width, specularLight.rotation);
   const environment = new Float32Array(diffuse.length);
   for (let k = 0; k < diffuse.length; k++) environment[k] = diffuse[k] + specular[k];
   await writeOutputFile(join(outDir, 'lighting.json'), jsonText(lightingFile(lighting)));

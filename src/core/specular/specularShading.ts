@@ -1,0 +1,76 @@
+// Specular radiance towards an eye — the forward model the design inverts and the viewport
+// reproduces (formulas in specularLobe.ts). Per vertex x with unit normal n:
+//   v = (e − x)/|e − x|,  μ = n·v,  S = 0 if μ ≤ 0,
+//   r = 2μ n − v (reflect(−v, n)),  r_d = R⁻¹ r (R the session rotation: the shown lighting is
+//   L′(ω) = L(R⁻¹ω), so the design-frame cube is read along R⁻¹ r),
+//   S = k_s ⊙ g(μ) ⊙ Σ_u K(r_d · d_u) E_u   (the source list of specularSources.ts).
+// Environment lighting has no visibility term here (as in real-time cube-map shading).
+
+import type { Quaternion, Vec3 } from '../formats/Session.ts';
+import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
+import type { CubeMap } from './CubeMap.ts';
+import type { SpecularMaterial } from './SpecularMaterial.ts';
+import { lobeKernel, viewScaleFunction } from './specularLobe.ts';
+import { prefilteredRadiance, specularSources, type SpecularSources } from './specularSources.ts';
+import { IDENTITY_ROTATION, isIdentityQuaternion, rotateDirection } from './rotateDirection.ts';
+
+/**
+ * Mirror direction of the unit view vector v (surface → eye) about unit n: r = 2(n·v)n − v,
+ * written to out; returns μ = n·v (the caller treats μ ≤ 0 as unlit).
+ */
+export function mirrorDirection(nx: number, ny: number, nz: number, vx: number, vy: number, vz: number, out: Float64Array | number[]): number {
+  const mu = nx * vx + ny * vy + nz * vz;
+  out[0] = 2 * mu * nx - vx;
+  out[1] = 2 * mu * ny - vy;
+  out[2] = 2 * mu * nz - vz;
+  return mu;
+}
+
+/**
+ * View vector, μ and design-frame mirror direction of vertex `v` seen from `eye`: writes
+ * r_d into out and returns μ, or 0 where the vertex cannot be lit (no normal, eye on it or
+ * behind it).
+ */
+export function vertexMirror(mesh: TriangleMesh, v: number, eye: Vec3, rotation: Quaternion | null, out: Float64Array): number {
+  const { positions: p, normals: nrm } = mesh;
+  let nx = nrm[3 * v], ny = nrm[3 * v + 1], nz = nrm[3 * v + 2];
+  const nl = Math.hypot(nx, ny, nz);
+  if (!(nl > 0)) return 0;
+  nx /= nl; ny /= nl; nz /= nl;
+  let vx = eye[0] - p[3 * v], vy = eye[1] - p[3 * v + 1], vz = eye[2] - p[3 * v + 2];
+  const vl = Math.hypot(vx, vy, vz);
+  if (!(vl > 0)) return 0;
+  vx /= vl; vy /= vl; vz /= vl;
+  const mu = mirrorDirection(nx, ny, nz, vx, vy, vz, out);
+  if (!(mu > 0)) return 0;
+  if (rotation) rotateDirection(rotation, out[0], out[1], out[2], out, true);
+  return mu;
+}
+
+/** V·3 specular radiance towards `eye` from a source list (see the header). */
+export function specularRadianceFromSources(mesh: TriangleMesh, sources: SpecularSources, material: SpecularMaterial, eye: Vec3, rotation: Quaternion = IDENTITY_ROTATION): Float32Array {
+  const count = mesh.positions.length / 3;
+  const out = new Float32Array(3 * count);
+  if (sources.count === 0) return out;
+  const kernel = lobeKernel(material);
+  const viewScale = viewScaleFunction(material);
+  const ks = material.specular;
+  const q = isIdentityQuaternion(rotation) ? null : rotation;
+  const r = new Float64Array(3);
+  const radiance = new Float64Array(3);
+  for (let v = 0; v < count; v++) {
+    const mu = vertexMirror(mesh, v, eye, q, r);
+    if (mu === 0) continue;
+    prefilteredRadiance(sources, kernel, r[0], r[1], r[2], radiance);
+    const g = viewScale(mu);
+    out[3 * v] = ks[0] * g * radiance[0];
+    out[3 * v + 1] = ks[1] * g * radiance[1];
+    out[3 * v + 2] = ks[2] * g * radiance[2];
+  }
+  return out;
+}
+
+/** V·3 specular radiance towards `eye` of the design-frame `cube` shown with `rotation`. */
+export function specularRadianceTowardEye(mesh: TriangleMesh, cube: CubeMap, material: SpecularMaterial, eye: Vec3, rotation: Quaternion = IDENTITY_ROTATION): Float32Array {
+  return specularRadianceFromSources(mesh, specularSources(cube, material), material, eye, rotation);
+}

@@ -1,0 +1,384 @@
+// The specular design: from the painting eye the shaded highlight equals the painted colour
+// (Phong and GGX, several widths, strokes whose lights overlap), overlapping lights do not add
+// up past what was painted, the light sits in the mirror direction, the highlight moves when
+// the eye moves, rotations (session and per stroke), incremental painting, materials.
+
+import { describe, expect, it } from 'vitest';
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { icosphere } from '../src/core/mesh/primitives.ts';
+import { parseOBJ } from '../src/core/mesh/obj.ts';
+import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
+import type { Quaternion, Session, Stroke, SurfacePoint, Vec3 } from '../src/core/formats/Session.ts';
+import { defaultSession } from '../src/core/formats/Session.ts';
+import { parseSession, serializeSession } from '../src/core/formats/sessionFile.ts';
+import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
+import { materialOf, specularFaceSizeOf, withSpecularMaterial, ggxRoughnessMatchingShininess, type SpecularLobe, type SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
+import { specularRadianceTowardEye, vertexMirror } from '../src/core/specular/specularShading.ts';
+import { footprintRadius, lightFootprint } from '../src/core/specular/lightFootprint.ts';
+import { lobeHalfMaxAngle } from '../src/core/specular/specularLobe.ts';
+import { createCubeMap, cubeTexelDirections, texelAngle, type CubeMap } from '../src/core/specular/CubeMap.ts';
+import { cubeToLatLong } from '../src/core/specular/cubeLatLong.ts';
+import { rotateDirection } from '../src/core/specular/rotateDirection.ts';
+import { latLongDirection } from '../src/core/sh/latlong.ts';
+
+const torusPath = fileURLToPath(new URL('../../shared/data/meshes/torus.obj', import.meta.url));
+const IDENTITY: Quaternion = [0, 0, 0, 1];
+const angle = (a: ArrayLike<number>, b: ArrayLike<number>) => Math.acos(Math.max(-1, Math.min(1, a[0] * b[0] + a[1] * b[1] + a[2] * b[2])));
+const unit = (v: number[]): Vec3 => { const l = Math.hypot(v[0], v[1], v[2]); return [v[0] / l, v[1] / l, v[2] / l]; };
+const quaternion = (axis: number[], radians: number): Quaternion => {
+  const a = unit(axis), s = Math.sin(radians / 2);
+  return [a[0] * s, a[1] * s, a[2] * s, Math.cos(radians / 2)];
+};
+
+const sphere = icosphere(4); // 2562 vertices, ~2.3° apart
+const E1: Vec3 = [0.3, 0.6, 5];
+const E2: Vec3 = [-1.2, 0.2, 4.5];
+
+interface Pick { v: number; eye: Vec3; r: Float64Array }
+
+/**
+ * Painted points from two eyes whose design-frame mirror directions lie near r0, greedily at
+ * least `separation` apart (radians), each vertex once.
+ */
+function pickPoints(mesh: TriangleMesh, eyes: Vec3[], r0: Vec3, separation: number, count: number, rotation: Quaternion | null = null): Pick[] {
+  const pool: Pick[] = [];
+  const V = mesh.positions.length / 3;
+  for (const eye of eyes) {
+    for (let v = 0; v < V; v++) {
+      const r = new Float64Array(3);
+      if (vertexMirror(mesh, v, eye, rotation, r) > 0.4) pool.push({ v, eye, r });
+    }
+  }
+  pool.sort((a, b) => angle(a.r, r0) - angle(b.r, r0));
+  const chosen: Pick[] = [];
+  for (const p of pool) {
+    if (chosen.length >= count) break;
+    if (chosen.some((c) => c.v === p.v || angle(c.r, p.r) < separation)) continue;
+    chosen.push(p);
+  }
+  return chosen;
+}
+
+/** The specular radiance at each painted vertex, seen from its own eye, via the public shading. */
+function shadedAtPaint(mesh: TriangleMesh, cube: CubeMap, material: SpecularMaterial, strokes: Stroke[], rotation: Quaternion = IDENTITY): number[][] {
+  const out: number[][] = [];
+  for (const s of strokes) {
+    const S = specularRadianceTowardEye(mesh, cube, material, s.eye!, rotation);
+    for (const v of s.vertices!) out.push([S[3 * v], S[3 * v + 1], S[3 * v + 2]]);
+  }
+  return out;
+}
+
+/** The paper's rule: each painted point's light on its own, intensity = colour / BRDF; summed. */
+function naiveCube(mesh: TriangleMesh, material: SpecularMaterial, strokes: Stroke[]): CubeMap {
+  let sum: CubeMap | null = null;
+  for (const s of strokes) {
+    for (const v of s.vertices!) {
+      const d = new SpecularDesign(mesh, material);
+      d.setStrokes([{ ...s, vertices: [v] }]);
+      const { cube } = d.solve(IDENTITY);
+      if (!sum) sum = cube;
+      else for (let k = 0; k < cube.data.length; k++) sum.data[k] += cube.data[k];
+    }
+  }
+  return sum!;
+}
+
+const materials: SpecularMaterial[] = [
+  { model: 'phong', shininess: 10, specular: [0.5, 0.4, 0.6] },
+  { model: 'phong', shininess: 20, specular: [0.5, 0.4, 0.6] },
+  { model: 'phong', shininess: 50, specular: [0.5, 0.4, 0.6] },
+  { model: 'ggx', roughness: 0.3, specular: [0.5, 0.4, 0.6] },
+  { model: 'ggx', roughness: 0.5, specular: [0.5, 0.4, 0.6] },
+  { model: 'ggx', roughness: 0.8, specular: [0.5, 0.4, 0.6] },
+];
+const label = (m: SpecularMaterial) => (m.model === 'phong' ? `phong s=${m.shininess}` : `ggx roughness ${m.roughness}`);
+
+describe('exact from the painting eye', () => {
+  it.each(materials.map((m) => [label(m), m] as const))('%s: two strokes from two eyes, lights overlapping (1.5 half-max apart)', (_name, material) => {
+    const half = lobeHalfMaxAngle(material);
+    const picks = pickPoints(sphere, [E1, E2], unit([0.1, 0.3, 1]), 1.5 * half, 8);
+    const strokes: Stroke[] = [
+      { id: 'white', kind: 'specular', color: [2, 2, 2], eye: E1, vertices: picks.filter((p) => p.eye === E1).map((p) => p.v) },
+      { id: 'warm', kind: 'specular', color: [1.6, 1.3, 1.1], eye: E2, vertices: picks.filter((p) => p.eye === E2).map((p) => p.v) },
+    ];
+    expect(strokes[0].vertices!.length).toBeGreaterThanOrEqual(2);
+    expect(strokes[1].vertices!.length).toBeGreaterThanOrEqual(2);
+    const design = new SpecularDesign(sphere, material);
+    design.setStrokes(strokes);
+    const lighting = design.solve(IDENTITY);
+    expect(picks.length).toBeGreaterThanOrEqual(6);
+    expect(lighting.lightCount).toBe(picks.length);
+    const shaded = shadedAtPaint(sphere, lighting.cube, material, strokes);
+    const painted = strokes.flatMap((s) => s.vertices!.map(() => s.color));
+    shaded.forEach((rgb, k) => rgb.forEach((x, c) => expect(Math.abs(x - painted[k][c])).toBeLessThan(1e-5 * painted[k][c])));
+    expect(lighting.fit.maxError).toBeLessThan(1e-9);
+    // The lights overlap: dividing each colour by its own BRDF would overshoot.
+    const naive = shadedAtPaint(sphere, naiveCube(sphere, material, strokes), material, strokes);
+    const excess = Math.max(...naive.map((rgb, k) => Math.max(...rgb.map((x, c) => x / painted[k][c] - 1))));
+    expect(excess).toBeGreaterThan(0.02);
+  });
+
+  it.each(materials.map((m) => [label(m), m] as const))('%s: ten one-vertex strokes 0.7 half-max apart, colours made by known lights, are reproduced exactly', (_name, material) => {
+    const half = lobeHalfMaxAngle(material);
+    const picks = pickPoints(sphere, [E1, E2], unit([-0.1, 0.2, 1]), 0.7 * half, 10);
+    // Known non-negative lights at exactly the design's light positions and sizes.
+    const design = new SpecularDesign(sphere, material);
+    const truth = createCubeMap(design.faceSize);
+    const radius = footprintRadius(design.faceSize, material);
+    picks.forEach((p, k) => {
+      const fp = lightFootprint(design.faceSize, p.r[0], p.r[1], p.r[2], radius);
+      const w = [0.6 + 0.1 * k, 1.4 - 0.08 * k, 0.9 + 0.05 * ((k * 7) % 5)];
+      for (let q = 0; q < fp.texels.length; q++) for (let c = 0; c < 3; c++) truth.data[3 * fp.texels[q] + c] += w[c] * fp.radiance[q];
+    });
+    const strokes: Stroke[] = picks.map((p, k) => {
+      const S = specularRadianceTowardEye(sphere, truth, material, p.eye);
+      return { id: `s${k}`, kind: 'specular', color: [S[3 * p.v], S[3 * p.v + 1], S[3 * p.v + 2]], eye: p.eye, vertices: [p.v] };
+    });
+    design.setStrokes(strokes);
+    const lighting = design.solve(IDENTITY);
+    const shaded = shadedAtPaint(sphere, lighting.cube, material, strokes);
+    shaded.forEach((rgb, k) => rgb.forEach((x, c) => expect(Math.abs(x / strokes[k].color[c] - 1)).toBeLessThan(1e-5)));
+    // Overlap is strong here: the naive rule overshoots by far.
+    const naive = shadedAtPaint(sphere, naiveCube(sphere, material, strokes), material, strokes);
+    const excess = Math.max(...naive.map((rgb, k) => Math.max(...rgb.map((x, c) => x / strokes[k].color[c] - 1))));
+    expect(excess).toBeGreaterThan(0.3);
+  });
+});
+
+describe('a dense stroke (a brushed path on the torus)', () => {
+  const torus = parseOBJ(readFileSync(torusPath, 'utf8'), 'torus.obj');
+  const eye: Vec3 = [0, 1.5, 4];
+  // A short path over the top front of the ring, on faces near the highlight.
+  const path: SurfacePoint[] = [];
+  const V = torus.positions.length / 3;
+  const r = new Float64Array(3);
+  for (let f = 0; f < torus.indices.length / 3 && path.length < 6; f++) {
+    const v = torus.indices[3 * f];
+    const x = torus.positions[3 * v], z = torus.positions[3 * v + 2];
+    if (vertexMirror(torus, v, eye, null, r) > 0.6 && Math.abs(x) < 0.3 && z > 0) path.push({ face: f, bary: [1, 0, 0] });
+  }
+  const material: SpecularMaterial = { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] };
+
+  it('keeps every painted point near the painted colour and never far above it, unlike dividing by the BRDF', () => {
+    expect(V).toBe(2304);
+    const stroke: Stroke = { id: 'dab', kind: 'specular', color: [2, 2, 2], eye, path, radius: 0.15 };
+    const design = new SpecularDesign(torus, material);
+    design.setStrokes([stroke]);
+    const lighting = design.solve(IDENTITY);
+    const painted = design.targets().vertices;
+    expect(painted.length).toBeGreaterThan(15);
+    const S = specularRadianceTowardEye(torus, lighting.cube, material, eye);
+    let sq = 0, excess = 0;
+    for (const v of painted) for (let c = 0; c < 3; c++) { sq += (S[3 * v + c] - 2) ** 2; excess = Math.max(excess, S[3 * v + c] - 2); }
+    const rms = Math.sqrt(sq / (3 * painted.length));
+    expect(rms / 2).toBeLessThan(0.05);
+    expect(excess / 2).toBeLessThan(0.15);
+    expect(lighting.fit.rmsError).toBeCloseTo(rms, 5);
+    const naive = specularRadianceTowardEye(torus, naiveCube(torus, material, [{ ...stroke, path: undefined, radius: undefined, vertices: Array.from(painted) }]), material, eye);
+    let naiveMax = 0;
+    for (const v of painted) naiveMax = Math.max(naiveMax, naive[3 * v]);
+    expect(naiveMax / 2).toBeGreaterThan(2);
+  });
+
+  it('painting the path point by point (updateLastStroke) shades the same as solving it at once', () => {
+    const design = new SpecularDesign(torus, material);
+    let lighting = design.solve(IDENTITY);
+    for (let k = 1; k <= path.length; k++) {
+      design.updateLastStroke({ id: 'dab', kind: 'specular', color: [2, 2, 2], eye, path: path.slice(0, k), radius: 0.15 });
+      lighting = design.solve(IDENTITY);
+    }
+    const once = new SpecularDesign(torus, material);
+    once.setStrokes([{ id: 'dab', kind: 'specular', color: [2, 2, 2], eye, path, radius: 0.15 }]);
+    const reference = once.solve(IDENTITY);
+    expect(design.paintedVertexCount).toBe(once.paintedVertexCount);
+    const a = specularRadianceTowardEye(torus, lighting.cube, material, eye);
+    const b = specularRadianceTowardEye(torus, reference.cube, material, eye);
+    for (let k = 0; k < a.length; k++) expect(Math.abs(a[k] - b[k])).toBeLessThan(1e-6 * 2);
+    // A vertex list that grows takes the incremental path too.
+    const listed = new SpecularDesign(torus, material);
+    const vertices = Array.from(once.targets().vertices);
+    listed.updateLastStroke({ id: 'v', kind: 'specular', color: [2, 2, 2], eye, vertices: vertices.slice(0, 5) });
+    listed.updateLastStroke({ id: 'v', kind: 'specular', color: [2, 2, 2], eye, vertices });
+    const c = specularRadianceTowardEye(torus, listed.solve(IDENTITY).cube, material, eye);
+    for (let k = 0; k < a.length; k++) expect(Math.abs(c[k] - b[k])).toBeLessThan(1e-6 * 2);
+    // Solved cold, the incrementally built design gives the fresh design's cube, light for light.
+    const cold = design.solve(IDENTITY, { warmStart: false });
+    for (let k = 0; k < cold.cube.data.length; k++) expect(Math.abs(cold.cube.data[k] - reference.cube.data[k])).toBeLessThanOrEqual(1e-9 * Math.abs(reference.cube.data[k]) + 1e-12);
+  });
+});
+
+describe('where the light goes', () => {
+  const material: SpecularMaterial = { model: 'phong', shininess: 50, specular: [0.5, 0.5, 0.5] };
+  const v0 = pickPoints(sphere, [E1], unit([0.1, 0.3, 1]), 1, 1)[0];
+
+  it('the brightest light is in the mirror direction (the cube, and the exported lat-long with the rotation)', () => {
+    const design = new SpecularDesign(sphere, material);
+    design.setStrokes([{ id: 'a', kind: 'specular', color: [3, 3, 3], eye: E1, vertices: [v0.v] }]);
+    const { cube } = design.solve(IDENTITY);
+    const dirs = cubeTexelDirections(cube.size);
+    let best = 0;
+    for (let t = 1; t < cube.data.length / 3; t++) if (cube.data[3 * t] > cube.data[3 * best]) best = t;
+    expect(angle(dirs.subarray(3 * best, 3 * best + 3), v0.r)).toBeLessThan(texelAngle(cube.size));
+    // Shown rotated by q, the bright spot is at R r.
+    const q = quaternion([0.3, 1, -0.2], 1.1);
+    const W = 256, H = 128;
+    const image = cubeToLatLong(cube, W, q);
+    let bp = 0;
+    for (let p = 1; p < W * H; p++) if (image[3 * p] > image[3 * bp]) bp = p;
+    const d = new Float64Array(3), expected = new Float64Array(3);
+    latLongDirection(bp % W, Math.floor(bp / W), W, H, d);
+    rotateDirection(q, v0.r[0], v0.r[1], v0.r[2], expected);
+    expect(angle(d, expected)).toBeLessThan(2 * Math.PI / W * 1.5);
+  });
+
+  it('seen from elsewhere the highlight moves to where that eye sees the light mirrored', () => {
+    const design = new SpecularDesign(sphere, material);
+    design.setStrokes([{ id: 'a', kind: 'specular', color: [3, 3, 3], eye: E1, vertices: [v0.v] }]);
+    const { cube } = design.solve(IDENTITY);
+    const brightest = (S: Float32Array) => { let b = 0; for (let v = 1; v < S.length / 3; v++) if (S[3 * v] > S[3 * b]) b = v; return b; };
+    const fromE1 = specularRadianceTowardEye(sphere, cube, material, E1);
+    expect(brightest(fromE1)).toBe(v0.v);
+    expect(fromE1[3 * v0.v]).toBeCloseTo(3, 5);
+    const fromE2 = specularRadianceTowardEye(sphere, cube, material, E2);
+    const b = brightest(fromE2);
+    expect(b).not.toBe(v0.v);
+    // It is the vertex whose mirror direction from E2 is nearest the light (up to neighbours).
+    let nearest = -1, nearestAngle = Infinity;
+    const r = new Float64Array(3);
+    for (let v = 0; v < sphere.positions.length / 3; v++) {
+      if (vertexMirror(sphere, v, E2, null, r) === 0) continue;
+      const a = angle(r, v0.r);
+      if (a < nearestAngle) { nearestAngle = a; nearest = v; }
+    }
+    const p = (v: number) => [sphere.positions[3 * v], sphere.positions[3 * v + 1], sphere.positions[3 * v + 2]];
+    expect(angle(unit(p(b)), unit(p(nearest)))).toBeLessThan(0.05);
+    expect(angle(unit(p(b)), unit(p(v0.v)))).toBeGreaterThan(0.1);
+    // And the painted point, seen from E2, is no longer at its painted colour.
+    expect(fromE2[3 * v0.v]).toBeLessThan(0.5 * 3);
+  });
+
+  it('painted vertices whose eye sees their back are left out and counted', () => {
+    const design = new SpecularDesign(sphere, material);
+    const back = pickPoints(sphere, [[0, 0, -5]], unit([0, 0, -1]), 0.5, 3).map((p) => p.v);
+    design.setStrokes([{ id: 'a', kind: 'specular', color: [3, 3, 3], eye: E1, vertices: [v0.v, ...back] }]);
+    const { fit } = design.solve(IDENTITY);
+    expect(fit.constrained).toBe(1);
+    expect(fit.unseen).toBe(3);
+  });
+});
+
+describe('rotations (CONTRACT.md: strokes count in the frame they were painted in)', () => {
+  const material: SpecularMaterial = { model: 'ggx', roughness: 0.4, specular: [0.6, 0.6, 0.6] };
+  const qs = quaternion([0, 1, 0], 0.7);
+  const half = lobeHalfMaxAngle(material);
+
+  it('a stroke painted under rotation q is exact when shown with q, and turns rigidly with the session rotation', () => {
+    const picks = pickPoints(sphere, [E1], unit([0.1, 0.3, 1]), 1.5 * half, 3);
+    const stroke: Stroke = { id: 'a', kind: 'specular', color: [2, 1.8, 1.5], eye: E1, vertices: picks.map((p) => p.v), rotation: qs };
+    const design = new SpecularDesign(sphere, material);
+    design.setStrokes([stroke]);
+    const lighting = design.solve(qs);
+    expect(lighting.rotation).toEqual(qs);
+    const S = specularRadianceTowardEye(sphere, lighting.cube, material, E1, qs);
+    for (const p of picks) for (let c = 0; c < 3; c++) expect(S[3 * p.v + c]).toBeCloseTo(stroke.color[c], 5);
+    // The cube holds the light in the design frame: along R_s⁻¹ r.
+    const dirs = cubeTexelDirections(lighting.cube.size);
+    let best = 0;
+    for (let t = 1; t < lighting.cube.data.length / 3; t++) if (lighting.cube.data[3 * t] > lighting.cube.data[3 * best]) best = t;
+    const nearestLight = Math.min(...picks.map((p) => { const d = new Float64Array(3); rotateDirection(qs, p.r[0], p.r[1], p.r[2], d, true); return angle(dirs.subarray(3 * best, 3 * best + 3), d); }));
+    expect(nearestLight).toBeLessThan(2 * texelAngle(lighting.cube.size));
+    // The same strokes painted without rotation give the same picture under the identity.
+    const plain = new SpecularDesign(sphere, material);
+    plain.setStrokes([{ ...stroke, rotation: undefined }]);
+    const P = specularRadianceTowardEye(sphere, plain.solve(IDENTITY).cube, material, E1);
+    for (let k = 0; k < S.length; k++) expect(Math.abs(P[k] - S[k])).toBeLessThan(2e-3 * 2);
+    // Turning the session rotation further moves the highlight off the painted points.
+    const moved = specularRadianceTowardEye(sphere, lighting.cube, material, E1, quaternion([0, 1, 0], 1.7));
+    for (const p of picks) expect(moved[3 * p.v]).toBeLessThan(0.5 * stroke.color[0]);
+  });
+});
+
+describe('materials', () => {
+  it('materialOf reads model and roughness from material.extra, with defaults for old sessions', () => {
+    const old = parseSession(serializeSession(defaultSession()), 'old.ibsession.json');
+    expect(materialOf(old).specular).toEqual({ model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] });
+    const text = JSON.stringify({ format: 'illumination-brush-session', version: 1, mesh: 'builtin:bunny', material: { albedo: [0.7, 0.7, 0.7], specular: [0.3, 0.4, 0.5], shininess: 50, model: 'ggx', roughness: 0.35 } });
+    const s = parseSession(text, 'ggx.ibsession.json');
+    expect(materialOf(s).specular).toEqual({ model: 'ggx', roughness: 0.35, specular: [0.3, 0.4, 0.5] });
+    expect(materialOf(s).albedo).toEqual([0.7, 0.7, 0.7]);
+    // Saved and loaded again, nothing is lost.
+    const again = parseSession(serializeSession(s), 'again.ibsession.json');
+    expect(materialOf(again).specular).toEqual(materialOf(s).specular);
+    // GGX without a roughness takes the one matching the shininess.
+    const noRoughness = parseSession(JSON.stringify({ format: 'illumination-brush-session', version: 1, mesh: 'builtin:bunny', material: { shininess: 20, model: 'ggx' } }), 'x.ibsession.json');
+    expect(materialOf(noRoughness).specular).toMatchObject({ model: 'ggx', roughness: ggxRoughnessMatchingShininess(20) });
+    // withSpecularMaterial writes the fields back where the reader finds them.
+    const session: Session = defaultSession();
+    session.material = withSpecularMaterial(session.material, { model: 'ggx', roughness: 0.6, specular: [0.2, 0.2, 0.2] });
+    const written = JSON.parse(serializeSession(session));
+    expect(written.material).toMatchObject({ model: 'ggx', roughness: 0.6, specular: [0.2, 0.2, 0.2], shininess: 20 });
+  });
+
+  it('rejects a bad model or roughness naming the field', () => {
+    const bad = (material: Record<string, unknown>) => () => materialOf(parseSession(JSON.stringify({ format: 'illumination-brush-session', version: 1, mesh: 'builtin:bunny', material }), 'bad.ibsession.json'), 'bad.ibsession.json');
+    expect(bad({ model: 'blinn' })).toThrow(/bad\.ibsession\.json: material\.model: expected "phong" or "ggx", got "blinn"/);
+    expect(bad({ model: 'ggx', roughness: 0 })).toThrow(/material\.roughness: expected a number from 0\.01 to 1, got 0/);
+    expect(bad({ model: 'ggx', roughness: 'rough' })).toThrow(/material\.roughness/);
+  });
+
+  it('a new specular colour or lobe re-solves to the painted colour', () => {
+    const material: SpecularMaterial = { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] };
+    const picks = pickPoints(sphere, [E1], unit([0.1, 0.3, 1]), 1.5 * lobeHalfMaxAngle({ model: 'phong', shininess: 10 }), 3);
+    const stroke: Stroke = { id: 'a', kind: 'specular', color: [2, 1, 0.5], eye: E1, vertices: picks.map((p) => p.v) };
+    const design = new SpecularDesign(sphere, material);
+    design.setStrokes([stroke]);
+    for (const next of [{ ...material, specular: [0.2, 0.9, 0.4] }, { model: 'phong', shininess: 10, specular: [0.2, 0.9, 0.4] }, { model: 'ggx', roughness: 0.45, specular: [0.3, 0.3, 0.3] }] as SpecularMaterial[]) {
+      design.setMaterial(next);
+      const { cube } = design.solve(IDENTITY);
+      const S = specularRadianceTowardEye(sphere, cube, next, E1);
+      for (const p of picks) for (let c = 0; c < 3; c++) expect(S[3 * p.v + c]).toBeCloseTo(stroke.color[c], 5);
+    }
+    // A black specular channel cannot be painted: it stays dark.
+    design.setMaterial({ ...material, specular: [0.5, 0, 0.5] });
+    const S = specularRadianceTowardEye(sphere, design.solve(IDENTITY).cube, { ...material, specular: [0.5, 0, 0.5] }, E1);
+    expect(S[3 * picks[0].v + 1]).toBe(0);
+  });
+
+  it('recolouring a stroke (setStrokes or updateLastStroke) re-solves to the new colour', () => {
+    const material: SpecularMaterial = { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] };
+    const picks = pickPoints(sphere, [E1], unit([0.1, 0.3, 1]), 1.5 * lobeHalfMaxAngle(material), 3);
+    const stroke: Stroke = { id: 'a', kind: 'specular', color: [2, 1, 0.5], eye: E1, vertices: picks.map((p) => p.v) };
+    const design = new SpecularDesign(sphere, material);
+    design.setStrokes([stroke]);
+    design.solve(IDENTITY);
+    for (const [how, color] of [['set', [0.4, 0.9, 3]], ['update', [1, 1, 1]]] as const) {
+      if (how === 'set') design.setStrokes([{ ...stroke, color: [...color] }]);
+      else design.updateLastStroke({ ...stroke, color: [...color] });
+      const S = specularRadianceTowardEye(sphere, design.solve(IDENTITY).cube, material, E1);
+      for (const p of picks) for (let c = 0; c < 3; c++) expect(S[3 * p.v + c]).toBeCloseTo(color[c], 5);
+    }
+  });
+
+  it('a specular stroke without an eye is an error naming the stroke', () => {
+    const design = new SpecularDesign(sphere, { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] });
+    expect(() => design.setStrokes([{ id: 'noeye', kind: 'specular', color: [1, 1, 1], vertices: [0] }])).toThrow(/stroke "noeye": eye:/);
+  });
+
+  it('a session may ask for a finer cube: "specular": {"faceSize": N}', () => {
+    const session = (extra: unknown) => parseSession(JSON.stringify({ format: 'illumination-brush-session', version: 1, mesh: 'builtin:bunny', ...(extra === undefined ? {} : { specular: extra }) }), 's.ibsession.json');
+    expect(specularFaceSizeOf(session(undefined))).toBe(128);
+    expect(specularFaceSizeOf(session({ faceSize: 512 }))).toBe(512);
+    expect(() => specularFaceSizeOf(session({ faceSize: 300 }), 's.ibsession.json')).toThrow(/s\.ibsession\.json: specular\.faceSize: expected 128, 256, 512 or 1024, got 300/);
+    expect(() => specularFaceSizeOf(session(3), 's.ibsession.json')).toThrow(/specular: expected an object/);
+  });
+
+  it('sharp lobes get a larger cube', () => {
+    const lobe: SpecularLobe = { model: 'phong', shininess: 2000 };
+    const design = new SpecularDesign(sphere, { ...lobe, specular: [1, 1, 1] });
+    expect(design.faceSize).toBeGreaterThan(128);
+    expect(new SpecularDesign(sphere, { model: 'phong', shininess: 20, specular: [1, 1, 1] }).faceSize).toBe(128);
+    expect(new SpecularDesign(sphere, { model: 'phong', shininess: 20, specular: [1, 1, 1] }, { faceSize: 256 }).faceSize).toBe(256);
+  });
+});

@@ -1,0 +1,141 @@
+// Lawson–Hanson NNLS against quadprog (Goldfarb–Idnani) as the second estimator, on random
+// problems from a seeded generator; plus the optimality (KKT) conditions, warm starts and
+// dependent columns.
+
+import { createRequire } from 'node:module';
+import { describe, expect, it } from 'vitest';
+import fc from 'fast-check';
+import { nnls, nnlsColumns } from '../src/core/specular/nnls.ts';
+
+type QuadprogResult = { solution: number[]; value: number[]; message: string };
+const { solveQP } = createRequire(import.meta.url)('quadprog') as {
+  solveQP: (D: number[][], d: number[], A: number[][], b: number[]) => QuadprogResult;
+};
+
+/** min ½xᵀHx − fᵀx s.t. x ≥ 0 by quadprog (1-based arrays; the constraints are the identity). */
+function quadprogNNLS(H: Float64Array, f: Float64Array, n: number): Float64Array {
+  const D: number[][] = [[]], d: number[] = [0], A: number[][] = [[]], b: number[] = [0];
+  for (let i = 1; i <= n; i++) {
+    D[i] = [0];
+    A[i] = [0];
+    d[i] = f[i - 1];
+    b[i] = 0;
+    for (let j = 1; j <= n; j++) {
+      D[i][j] = H[(i - 1) * n + j - 1];
+      A[i][j] = i === j ? 1 : 0;
+    }
+  }
+  const r = solveQP(D, d, A, b);
+  if (r.message) throw new Error(`quadprog: ${r.message}`);
+  return Float64Array.from(r.solution.slice(1));
+}
+
+function rng(seed: number): () => number {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = a;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+/** A (m×n column-major), b, H = AᵀA, f = Aᵀb. Columns are positive-ish bumps, like lobes. */
+function problem(seed: number, m: number, n: number) {
+  const random = rng(seed);
+  const A = new Float64Array(m * n);
+  for (let j = 0; j < n; j++) {
+    const centre = random() * m, width = 1 + 4 * random();
+    for (let i = 0; i < m; i++) A[j * m + i] = Math.exp(-(((i - centre) / width) ** 2)) + 0.3 * (random() - 0.5);
+  }
+  const b = Float64Array.from({ length: m }, () => 2 * random() - 0.6);
+  const H = new Float64Array(n * n), f = new Float64Array(n);
+  for (let i = 0; i < n; i++) {
+    for (let j = 0; j < n; j++) {
+      let s = 0;
+      for (let r = 0; r < m; r++) s += A[i * m + r] * A[j * m + r];
+      H[i * n + j] = s;
+    }
+    let s = 0;
+    for (let r = 0; r < m; r++) s += A[i * m + r] * b[r];
+    f[i] = s;
+  }
+  return { A, b, H, f };
+}
+
+const objective = (H: Float64Array, f: Float64Array, x: Float64Array, n: number) => {
+  let s = 0;
+  for (let i = 0; i < n; i++) {
+    let hx = 0;
+    for (let j = 0; j < n; j++) hx += H[i * n + j] * x[j];
+    s += 0.5 * x[i] * hx - f[i] * x[i];
+  }
+  return s;
+};
+
+describe('nnls', () => {
+  it('agrees with quadprog on random problems (property, seed 7150)', () => {
+    fc.assert(fc.property(fc.integer({ min: 1, max: 30 }), fc.integer({ min: 0, max: 12 }), fc.nat(), (n, extra, seed) => {
+      const m = n + extra + 1; // full column rank, so H is positive definite for quadprog
+      const { A, b, H, f } = problem(seed, m, n);
+      const reference = quadprogNNLS(H, f, n);
+      const a = nnls(H, f, n);
+      const c = nnlsColumns(A, m, n, b);
+      expect(a.converged && c.converged).toBe(true);
+      const scale = Math.max(1, ...Array.from(reference, Math.abs));
+      for (let i = 0; i < n; i++) {
+        expect(Math.abs(a.x[i] - reference[i])).toBeLessThan(1e-6 * scale);
+        expect(Math.abs(c.x[i] - reference[i])).toBeLessThan(1e-6 * scale);
+      }
+      const best = objective(H, f, reference, n);
+      expect(objective(H, f, a.x, n)).toBeLessThanOrEqual(best + 1e-9 * Math.max(1, Math.abs(best)));
+    }), { seed: 7150, numRuns: 150 });
+  });
+
+  it('meets the KKT conditions: x ≥ 0, gradient 0 where x > 0 and ≤ 0 where x = 0', () => {
+    const n = 40, m = 60;
+    const { H, f } = problem(99, m, n);
+    const { x } = nnls(H, f, n);
+    let positive = 0;
+    for (let j = 0; j < n; j++) {
+      let w = f[j];
+      for (let i = 0; i < n; i++) w -= H[j * n + i] * x[i];
+      expect(x[j]).toBeGreaterThanOrEqual(0);
+      if (x[j] > 0) { positive++; expect(Math.abs(w)).toBeLessThan(1e-8); } else expect(w).toBeLessThan(1e-8);
+    }
+    expect(positive).toBeGreaterThan(0);
+    expect(positive).toBeLessThan(n); // some constraints bind
+  });
+
+  it('a warm start from a nearby solution reaches the same optimum in fewer steps', () => {
+    const n = 50, m = 70;
+    const { A, b } = problem(5, m, n);
+    const cold = nnlsColumns(A, m, n, b);
+    const b2 = Float64Array.from(b, (v, i) => v + 0.01 * Math.sin(i));
+    const fresh = nnlsColumns(A, m, n, b2);
+    const warm = nnlsColumns(A, m, n, b2, { initial: cold.x });
+    for (let i = 0; i < n; i++) expect(warm.x[i]).toBeCloseTo(fresh.x[i], 8);
+    expect(warm.iterations).toBeLessThan(fresh.iterations);
+  });
+
+  it('holds a duplicated column at zero share and still finds the optimum', () => {
+    const n = 12, m = 20;
+    const { A, b } = problem(11, m, n);
+    const doubled = new Float64Array(m * (n + 1));
+    doubled.set(A);
+    doubled.set(A.subarray(3 * m, 4 * m), n * m); // column n repeats column 3
+    const single = nnlsColumns(A, m, n, b);
+    const twice = nnlsColumns(doubled, m, n + 1, b);
+    expect(twice.converged).toBe(true);
+    // Same fit: the two copies share what column 3 did.
+    for (let i = 0; i < n; i++) if (i !== 3) expect(twice.x[i]).toBeCloseTo(single.x[i], 8);
+    expect(twice.x[3] + twice.x[n]).toBeCloseTo(single.x[3], 8);
+  });
+
+  it('returns zero for a target the columns cannot reach with non-negative weights', () => {
+    const A = Float64Array.from([1, 1, 0, 2, 0.5, 1]); // 3×2, all positive
+    const { x } = nnlsColumns(A, 3, 2, [-1, -2, -0.5]);
+    expect(Array.from(x)).toEqual([0, 0]);
+  });
+});
