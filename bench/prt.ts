@@ -224,7 +224,7 @@ async function memory(log: (line: string) => void): Promise<void> {
     log(`memory, ${r.vertices} vertices / ${r.triangles} triangles (bunny ×3 midpoint subdivisions), ${bands} bands, ${MEMORY_SAMPLES} samples, ` +
       `${os.availableParallelism()} workers: precompute ${fmt(r.seconds, 1)} s wall, ${fmt(r.cpuSeconds, 1)} s CPU (subdivision before it ${fmt(r.subdivisionSeconds, 1)} s); transfer array ${fmt(r.transferBytes / MB, 0)} MiB, mesh ${fmt(r.meshBytes / MB, 0)} MiB; ` +
       `RSS ${fmt(r.rssBefore / MB, 0)} MiB before → peak ${fmt(r.peakRss / MB, 0)} MiB during precompute (+${fmt((r.peakRss - r.rssBefore) / MB, 0)} MiB; ` +
-      `process maxRSS ${fmt(r.maxRss / MB, 0)} MiB), main-thread heap high-water ${fmt(r.peakHeap / MB, 0)} MiB, array buffers high-water ${fmt(r.peakExternal / MB, 0)} MiB`);
+      `process maxRSS ${fmt(r.maxRss / MB, 0)} MiB), main-thread JS heap high-water ${fmt(r.peakHeap / MB, 0)} MiB, main-isolate ArrayBuffer high-water ${fmt(r.peakExternal / MB, 0)} MiB (allocated, not all resident)`);
   }
 }
 
