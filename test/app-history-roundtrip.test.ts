@@ -14,6 +14,7 @@ import { DesignDocument, applyEdit, DesignEditError, type DesignEdit } from '../
 import { freshStrokeId, type DesignState, type LoadedModel } from '../src/app/DesignState.ts';
 import { targetRadianceFromPick } from '../src/app/colorPick.ts';
 import { recoloured, renamed, strokeUi, withHidden, withPickedColor } from '../src/app/strokeUi.ts';
+import { sameRotation, withAngle } from '../src/app/rotationFields.ts';
 
 const tinyMesh: TriangleMesh = { positions: new Float32Array(9), normals: new Float32Array(9), indices: new Uint32Array([0, 1, 2]) };
 const modelA: LoadedModel = { ref: 'builtin:bunny', mesh: tinyMesh };
@@ -78,6 +79,9 @@ const opArb = fc.oneof(
   { weight: 1, arbitrary: fc.record({ t: fc.constant('solver' as const), bands: fc.integer({ min: 1, max: 8 }), nonNegative: fc.boolean(), adaptive: fc.boolean() }) },
   { weight: 1, arbitrary: fc.record({ t: fc.constant('transfer' as const), shadows: fc.boolean(), samples: fc.constantFrom(64, 256, 1024) }) },
   { weight: 1, arbitrary: fc.record({ t: fc.constant('rotation' as const), q: fc.tuple(unit, unit, unit, unit) }) },
+  // The rotation fields and Reset rotation (App.editRotation: an edit only when it changes the rotation).
+  { weight: 1, arbitrary: fc.record({ t: fc.constant('angle' as const), axis: fc.constantFrom('yaw' as const, 'pitch' as const, 'roll' as const), degrees: fc.double({ min: -360, max: 360, noNaN: true }) }) },
+  { weight: 1, arbitrary: fc.constant({ t: 'resetRotation' as const }) },
   { weight: 1, arbitrary: fc.record({ t: fc.constant('model' as const), other: fc.boolean() }) },
   { weight: 5, arbitrary: fc.constant({ t: 'undo' as const }) },
   { weight: 3, arbitrary: fc.constant({ t: 'redo' as const }) },
@@ -186,6 +190,15 @@ function resolve(op: Exclude<Op, { t: 'undo' | 'redo' }>, state: DesignState): {
       if (len < 1e-3) return null;
       const q = op.q.map((x) => x / len) as Quaternion;
       return { edit: { kind: 'rotation', rotation: q }, reference: (s) => ((s.rotation = q), s) };
+    }
+    case 'angle': {
+      const q = withAngle(session.rotation, op.axis, op.degrees);
+      if (sameRotation(q, session.rotation)) return null;
+      return { edit: { kind: 'rotation', rotation: q }, reference: (s) => ((s.rotation = [...q]), s) };
+    }
+    case 'resetRotation': {
+      if (sameRotation(session.rotation, [0, 0, 0, 1])) return null;
+      return { edit: { kind: 'rotation', rotation: [0, 0, 0, 1] }, reference: (s) => ((s.rotation = [0, 0, 0, 1]), s) };
     }
     case 'model': {
       // Open another model: strokes and rotation start afresh (App.openModel), or a session file.

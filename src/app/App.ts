@@ -2,10 +2,13 @@
 // files and autosave around one DesignEngine. Every change to the design is a DesignEdit applied
 // to the DesignDocument (one undo step), shown by the engine and autosaved. Live changes (a stroke
 // being painted, recoloured in the picker or dragged) are shown without touching the document and
-// become one step when they end.
+// become one step when they end. So do rotations of the lighting being dragged (Rotate lighting on
+// the model, or the corner sphere): live on screen and in the rotation fields, one step on release.
 
 import { serializeSession, parseSession } from '../core/formats/sessionFile.ts';
-import type { Session, Stroke, Vec3 } from '../core/formats/Session.ts';
+import type { Quaternion, Session, Stroke, Vec3 } from '../core/formats/Session.ts';
+import { multiplyQuaternions } from '../core/rotation/quaternion.ts';
+import { CornerSphere } from '../render/CornerSphere.ts';
 import { Viewport } from '../render/Viewport.ts';
 import type { SurfaceHit } from '../render/SurfacePicker.ts';
 import { targetRadianceFromPick } from './colorPick.ts';
@@ -24,6 +27,10 @@ import {
 import { DiffuseBrushTool } from './tools/DiffuseBrushTool.ts';
 import { SelectStrokeTool } from './tools/SelectStrokeTool.ts';
 import { StrokeDrag } from './tools/StrokeDrag.ts';
+import { RotateLightingTool } from './tools/RotateLightingTool.ts';
+import { RotationDrag } from './tools/RotationDrag.ts';
+import { CornerTrackball } from './tools/CornerTrackball.ts';
+import { anglesInDegrees, canonicalRotation, formatDegrees, sameRotation, withAngle } from './rotationFields.ts';
 import { StrokeList } from './ui/StrokeList.ts';
 import { findControls, localiseShortcuts, shareLabelTooltips } from './ui/dom.ts';
 import { HelpOverlay } from './ui/HelpOverlay.ts';
@@ -36,7 +43,15 @@ const DEFAULT_SAMPLES = 1024;
 
 const plural = (n: number, word: string) => `${n.toLocaleString('en')} ${word}${n === 1 ? '' : 's'}`;
 
-type Tool = 'diffuse' | 'select' | null;
+type Tool = 'diffuse' | 'select' | 'rotate' | null;
+
+const IDENTITY: Quaternion = [0, 0, 0, 1];
+
+/** "yaw 12.3°, pitch −4°, roll 0°" */
+function describeRotation(q: Quaternion): string {
+  const [yaw, pitch, roll] = anglesInDegrees(q).map(formatDegrees);
+  return `yaw ${yaw}°, pitch ${pitch}°, roll ${roll}°`;
+}
 
 /** Whether two strokes would be saved the same (edits that change nothing add no undo step). */
 const sameStroke = (a: Stroke, b: Stroke) => JSON.stringify(a) === JSON.stringify(b);
@@ -50,6 +65,10 @@ export class App {
   private readonly help = new HelpOverlay(this.ui.help, this.ui.helpList, this.ui.helpClose);
   private readonly brush: DiffuseBrushTool;
   private readonly selectTool: SelectStrokeTool;
+  private readonly rotateTool: RotateLightingTool;
+  private readonly trackball: CornerTrackball;
+  /** A rotation being dragged: where it started, what is shown now, and the surface drag if any. */
+  private turning: { kind: 'surface' | 'trackball'; start: Quaternion; live: Quaternion; drag: RotationDrag | null } | null = null;
   private readonly strokeList: StrokeList;
   private doc: DesignDocument | null = null;
   private tool: Tool = 'diffuse';
@@ -106,7 +125,32 @@ export class App {
       dragStart: (id, press) => this.dragStart(id, press),
       dragMove: (x, y) => this.dragMove(x, y),
       dragEnd: (keep) => this.dragEnd(keep),
-      hover: (over) => this.ui.viewportWrap.classList.toggle('over-stroke', over),
+      hover: (over) => this.ui.viewportWrap.classList.toggle('over-stroke', over && !this.trackball.over),
+    });
+    this.rotateTool = new RotateLightingTool(this.ui.viewportWrap, this.ui.canvas, {
+      blocker: () => this.rotateBlocker(),
+      pick: (x, y) => this.pick(x, y),
+      begin: (hit) => this.beginSurfaceRotation(hit),
+      moveTo: (hit) => this.moveSurfaceRotation(hit),
+      end: (keep) => this.endRotation(keep),
+      refused: (reason) => this.status.show(reason === 'blocked' ? this.rotateBlocker() ?? '' : 'Press on the model to grab its light (a highlight or a shadow), then drag it.'),
+    });
+    // On the workspace around the viewport: it sees a press on the corner before any tool does.
+    this.trackball = new CornerTrackball(this.ui.viewportWrap.parentElement ?? this.ui.viewportWrap, this.ui.canvas, {
+      cornerAt: (x, y, anywhere) => {
+        const point = this.viewport.cornerPoint(x, y, anywhere);
+        return point && CornerSphere.trackballCoordinates(point);
+      },
+      viewRotation: () => {
+        const q = this.viewport.camera.quaternion;
+        return [q.x, q.y, q.z, q.w];
+      },
+      begin: () => this.beginRotation('trackball', null),
+      rotateBy: (delta) => {
+        if (this.turning) this.setLiveRotation(canonicalRotation(multiplyQuaternions(delta, this.turning.live)));
+      },
+      end: (keep) => this.endRotation(keep),
+      hover: (over) => this.cornerHover(over),
     });
     this.strokeList = new StrokeList(this.ui.strokeList, this.ui.strokeListEmpty, {
       select: (id) => this.select(id),
@@ -117,6 +161,7 @@ export class App {
       remove: (id) => this.deleteStroke(id),
     });
     this.engine.onSolved = (report) => this.solved(report);
+    this.engine.onRotated = (lighting) => this.panorama.update(lighting.coefficients, lighting.bands, this.prefs.exposure);
     this.engine.onReadyChanged = (ready) => {
       this.ui.canvas.dataset.ready = String(ready);
       this.ui.viewportWrap.classList.toggle('painting', ready && this.brush.active);
@@ -129,6 +174,11 @@ export class App {
       },
       brushColor: (hex, phase) => this.brushInput({ hex }, phase),
       brushIntensity: (intensity, phase) => this.brushInput({ intensity }, phase),
+      rotationAngle: (axis, degrees) => {
+        const state = this.state;
+        if (state) this.editRotation(withAngle(state.session.rotation, axis, degrees));
+      },
+      resetRotation: () => this.editRotation(IDENTITY),
     });
     this.applyDisplayPrefs();
     this.bindToolbar();
@@ -137,6 +187,7 @@ export class App {
       redo: () => this.redo(),
       saveSession: () => this.saveSession(),
       escape: () => {
+        if (this.rotateTool.cancel() || this.trackball.cancel()) return;
         if (this.selectTool.cancel()) return;
         if (this.status.cancelRunning()) return;
         if (this.help.open) this.help.toggle(false);
@@ -145,6 +196,7 @@ export class App {
       },
       diffuseBrush: () => this.setTool('diffuse'),
       selectStroke: () => this.setTool('select'),
+      rotateLighting: () => this.setTool('rotate'),
       deleteSelected: () => {
         if (this.selected) this.deleteStroke(this.selected);
       },
@@ -237,13 +289,13 @@ export class App {
   }
 
   private undo(): void {
-    if (this.brush.drawing || this.selectTool.dragging) return;
+    if (this.brush.drawing || this.selectTool.dragging || this.turning) return;
     const state = this.doc?.undo();
     if (state) void this.show(state, { solve: this.prefs.immediate, frame: true }).then(() => this.status.show('Undone.'));
   }
 
   private redo(): void {
-    if (this.brush.drawing || this.selectTool.dragging) return;
+    if (this.brush.drawing || this.selectTool.dragging || this.turning) return;
     const state = this.doc?.redo();
     if (state) void this.show(state, { solve: this.prefs.immediate, frame: true }).then(() => this.status.show('Redone.'));
   }
@@ -316,6 +368,7 @@ export class App {
   }
 
   private hover(hit: SurfaceHit | null): void {
+    if (this.trackball.over || this.turning) hit = null; // no brush outline behind the corner sphere
     this.viewport.cursor.place(hit?.position ?? null, hit?.normal ?? null, this.brushRadiusModelUnits());
     this.viewport.requestRender();
   }
@@ -336,8 +389,12 @@ export class App {
     this.tool = tool;
     this.brush.active = tool === 'diffuse';
     this.selectTool.active = tool === 'select';
+    this.rotateTool.active = tool === 'rotate';
     this.ui.toolDiffuse.setAttribute('aria-pressed', String(tool === 'diffuse'));
     this.ui.toolSelect.setAttribute('aria-pressed', String(tool === 'select'));
+    this.ui.toolRotate.setAttribute('aria-pressed', String(tool === 'rotate'));
+    this.ui.viewportWrap.classList.toggle('rotate-tool', tool === 'rotate');
+    if (tool === 'rotate') this.status.show('Rotate lighting: press on a highlight or a shadow on the model and drag it where you want it. Esc during the drag puts the light back.');
     this.ui.viewportWrap.classList.toggle('painting', tool === 'diffuse' && this.engine.ready);
     this.ui.viewportWrap.classList.toggle('selecting', tool === 'select');
     if (tool !== 'select') this.ui.viewportWrap.classList.remove('over-stroke');
@@ -476,6 +533,97 @@ export class App {
     }
   }
 
+  // ——— rotating the lighting ———
+
+  private rotateBlocker(): string | null {
+    if (this.engine.ready) return null;
+    return this.engine.computing
+      ? 'The light transport is still being computed: the light can be grabbed when it is ready.'
+      : 'Rotate lighting needs the light transport: press Solve to compute it.';
+  }
+
+  /** Starts a live rotation from the document's; false when another drag is going on. */
+  private beginRotation(kind: 'surface' | 'trackball', drag: RotationDrag | null): boolean {
+    const state = this.state;
+    if (!state || this.turning || this.brush.drawing || this.selectTool.dragging) return false;
+    this.turning = { kind, start: state.session.rotation, live: state.session.rotation, drag };
+    this.ui.viewportWrap.classList.add('turning');
+    this.hover(null);
+    this.status.show(kind === 'surface'
+      ? 'Turning the light: the colour you grabbed stays under the cursor. Esc puts it back.'
+      : 'Turning the light with the corner sphere. Esc puts it back.');
+    return true;
+  }
+
+  private beginSurfaceRotation(hit: SurfaceHit): boolean {
+    const state = this.state;
+    const source = this.engine.rotationSource();
+    if (!state || !source) return false;
+    let drag: RotationDrag;
+    try {
+      drag = new RotationDrag(source, hit.point, state.session.rotation);
+    } catch (error) {
+      this.status.error(`Cannot grab the light here: ${(error as Error).message}`);
+      return false;
+    }
+    return this.beginRotation('surface', drag);
+  }
+
+  private moveSurfaceRotation(hit: SurfaceHit): void {
+    const drag = this.turning?.drag;
+    if (!drag) return;
+    try {
+      this.setLiveRotation(drag.moveTo(hit.point));
+    } catch (error) {
+      this.status.error(`Rotate lighting: ${(error as Error).message}`);
+    }
+  }
+
+  /** Shows a rotation that is not (yet) in the document: the model, corner sphere, panorama, fields. */
+  private setLiveRotation(rotation: Quaternion): void {
+    if (!this.turning) return;
+    this.turning.live = rotation;
+    this.engine.showRotation(rotation);
+    this.panel.showRotation(rotation);
+  }
+
+  /** Released: one undo step (when it turned at all); cancelled: back to where it started. */
+  private endRotation(keep: boolean): void {
+    const turning = this.turning;
+    if (!turning) return;
+    this.turning = null;
+    this.ui.viewportWrap.classList.remove('turning');
+    const { start, live } = turning;
+    if (keep && !sameRotation(live, start)) {
+      void this.commit({ kind: 'rotation', rotation: live }).then(() => this.status.show(`Turned the lighting to ${describeRotation(live)}. Undo turns it back.`));
+      return;
+    }
+    this.engine.showRotation(start);
+    this.panel.showRotation(start);
+    this.status.show(keep ? 'The lighting did not turn: drag further.' : 'Rotation cancelled: the lighting is back where it was.');
+  }
+
+  /** A rotation typed in the fields or reset: one undo step when it changes anything. */
+  private editRotation(rotation: Quaternion): void {
+    const state = this.state;
+    if (!state || this.turning) return;
+    if (sameRotation(rotation, state.session.rotation)) {
+      this.panel.showRotation(state.session.rotation); // the fields show what the rotation is
+      return;
+    }
+    void this.commit({ kind: 'rotation', rotation }).then(() => this.status.show(sameRotation(rotation, IDENTITY)
+      ? 'The lighting is back in its designed orientation. Undo turns it again.'
+      : `Turned the lighting to ${describeRotation(rotation)}. Undo turns it back.`));
+  }
+
+  private cornerHover(over: boolean): void {
+    this.ui.viewportWrap.classList.toggle('over-corner', over);
+    if (over) {
+      this.ui.viewportWrap.classList.remove('over-stroke');
+      this.hover(null);
+    }
+  }
+
   // ——— files ———
 
   private async openModel(files: File[]): Promise<void> {
@@ -557,6 +705,7 @@ export class App {
     const { ui } = this;
     ui.toolDiffuse.addEventListener('click', () => this.setTool('diffuse'));
     ui.toolSelect.addEventListener('click', () => this.setTool('select'));
+    ui.toolRotate.addEventListener('click', () => this.setTool('rotate'));
     ui.openModel.addEventListener('click', () => ui.modelFile.click());
     ui.modelFile.addEventListener('change', () => {
       const files = [...(ui.modelFile.files ?? [])];

@@ -3,12 +3,19 @@
 // in every view (model, corner sphere, panorama). While a model's transfer is being computed it is
 // shown under the exact unshadowed transfer, and painting waits. Hidden strokes (strokeUi.ts) are
 // left out of the design; the selected stroke is outlined on the surface.
+//
+// The lighting is kept twice: `frameLighting`, the solve's C in the design's own frame, and
+// `lighting`, C turned by the session rotation, which is what every view shows and Export writes.
+// A rotation alone (a Rotate-lighting drag, the trackball, the fields) only turns C again: no
+// solve, and in deferred mode it does not make the light out of date.
 
-import type { Stroke, SurfacePoint } from '../core/formats/Session.ts';
+import type { Quaternion, Session, Stroke, SurfacePoint } from '../core/formats/Session.ts';
 import type { TransferOptions } from '../core/prt/transferOptions.ts';
 import type { DesignLighting } from '../core/design/DesignLighting.ts';
 import { DiffuseDesign } from '../core/design/DiffuseDesign.ts';
 import { defaultLighting } from '../core/design/shading.ts';
+import { isIdentityRotation, rotateLighting } from '../core/design/lightingRotation.ts';
+import { IDENTITY_QUATERNION } from '../core/rotation/quaternion.ts';
 import { unshadowedTransfer } from '../core/sh/cosineLobe.ts';
 import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
 import type { ModelView, Viewport } from '../render/Viewport.ts';
@@ -17,6 +24,7 @@ import type { TransferService } from './TransferService.ts';
 import type { StatusBar } from './ui/StatusBar.ts';
 import { strokeIndexAt } from './strokePicking.ts';
 import { visibleStrokes } from './strokeUi.ts';
+import type { RotationSource } from './tools/RotationDrag.ts';
 
 export interface SolveReport {
   lighting: DesignLighting;
@@ -27,7 +35,10 @@ export interface SolveReport {
 export class DesignEngine {
   /** The state on screen (its transfer may still be on its way). */
   state: DesignState | null = null;
+  /** What is shown: frameLighting turned by the rotation. */
   lighting: DesignLighting = defaultLighting();
+  /** The lighting in the design's frame (before the session rotation), from the last solve. */
+  frameLighting: DesignLighting = this.lighting;
   /** True when strokes changed since the lighting was solved (deferred mode). */
   stale = false;
   view: ModelView | null = null;
@@ -40,6 +51,8 @@ export class DesignEngine {
   private pending: { model: LoadedModel; options: TransferOptions; abort: AbortController; done: Promise<void> } | null = null;
   /** After every solve, and when the lighting goes out of date (deferred mode). */
   onSolved: ((report: SolveReport) => void) | null = null;
+  /** After the shown lighting was turned without a solve (a rotation on its own). */
+  onRotated: ((lighting: DesignLighting) => void) | null = null;
   /** When painting becomes possible or impossible. */
   onReadyChanged: ((ready: boolean) => void) | null = null;
 
@@ -78,13 +91,17 @@ export class DesignEngine {
       this.design.setAlbedo(next.session.material.albedo);
       if (!previous || previous.session.strokes !== next.session.strokes) this.setDesignStrokes(next.session.strokes);
       if (options.solve) this.solve();
-      else this.markStale();
+      else {
+        // Deferred mode: a rotation is shown at once (it needs no solve); other changes wait.
+        if (!previous || previous.session.rotation !== next.session.rotation) this.showRotation(next.session.rotation);
+        if (!previous || !onlyRotationDiffers(previous.session, next.session)) this.markStale();
+      }
       return;
     }
     // The transfer on its way serves this state too: it will build the design from the latest state.
     if (this.pending && serves(this.pending)) return this.pending.done;
     this.pending?.abort.abort();
-    if (!this.transfer) this.showPreview(next.model.mesh, want.bands);
+    if (!this.transfer) this.showPreview(next.model.mesh, want.bands, next.session.rotation);
     this.setDesign(null);
     const abort = new AbortController();
     const done = this.fetchTransfer(next.model, want, abort);
@@ -171,7 +188,8 @@ export class DesignEngine {
     if (!this.design || !state) return;
     const started = performance.now();
     try {
-      this.lighting = this.design.solve(state.session.solver, state.session.rotation);
+      this.frameLighting = this.design.solve(state.session.solver, IDENTITY_QUATERNION as Quaternion);
+      this.lighting = rotated(this.frameLighting, state.session.rotation);
     } catch (error) {
       this.status.error(`Solve failed: ${(error as Error).message}`);
       return;
@@ -179,6 +197,24 @@ export class DesignEngine {
     this.stale = false;
     this.showLighting();
     this.onSolved?.({ lighting: this.lighting, paintedVertices: this.design.paintedVertexCount, milliseconds: performance.now() - started });
+  }
+
+  /**
+   * Shows the last solved lighting turned by `rotation` (a live rotation, or one the document now
+   * has), without solving; returns what is shown.
+   */
+  showRotation(rotation: Quaternion): DesignLighting {
+    this.lighting = rotated(this.frameLighting, rotation);
+    this.showLighting();
+    this.onRotated?.(this.lighting);
+    return this.lighting;
+  }
+
+  /** What a Rotate-lighting drag reads, or null while there is no light transport. */
+  rotationSource(): RotationSource | null {
+    const { design, state } = this;
+    if (!design || !state) return null;
+    return { mesh: state.model.mesh, transfer: design.transfer, transferBands: design.transferBands, albedo: state.session.material.albedo, lighting: this.frameLighting };
   }
 
   /** Pushes the current lighting and painted marks to the viewport. */
@@ -214,13 +250,23 @@ export class DesignEngine {
   }
 
   /** The model under the current lighting with exact unshadowed transfer, until the real one comes. */
-  private showPreview(mesh: TriangleMesh, bands: number): void {
+  private showPreview(mesh: TriangleMesh, bands: number, rotation: Quaternion): void {
     const n = bands * bands;
     const count = mesh.positions.length / 3;
     const transfer = new Float32Array(count * n);
     const { normals } = mesh;
     for (let v = 0; v < count; v++) unshadowedTransfer(bands, normals[3 * v], normals[3 * v + 1], normals[3 * v + 2], transfer, v * n);
     this.viewport.material.setTransfer(transfer, bands, count);
+    this.lighting = rotated(this.frameLighting, rotation);
     this.showLighting();
   }
+}
+
+function rotated(lighting: DesignLighting, rotation: Quaternion): DesignLighting {
+  return isIdentityRotation(rotation) ? lighting : rotateLighting(lighting, rotation);
+}
+
+/** Whether two sessions differ in nothing the solve reads but the rotation. */
+function onlyRotationDiffers(a: Session, b: Session): boolean {
+  return a.strokes === b.strokes && a.material === b.material && a.solver === b.solver && a.transfer === b.transfer;
 }

@@ -10,6 +10,7 @@ export interface KeyActions {
   escape(): void;
   diffuseBrush(): void;
   selectStroke(): void;
+  rotateLighting(): void;
   /** Delete / Backspace: delete the selected stroke. */
   deleteSelected(): void;
   /** `[` (factor < 1) and `]` (factor > 1). */
@@ -42,6 +43,7 @@ export function bindKeys(actions: KeyActions): void {
     else if (mod || e.altKey || typing) handled = false;
     else if (key === 'b') actions.diffuseBrush();
     else if (key === 'v') actions.selectStroke();
+    else if (key === 'r') actions.rotateLighting();
     else if (e.key === 'Delete' || e.key === 'Backspace') actions.deleteSelected();
     else if (e.key === '[' || e.key === ']') actions.scaleBrush(e.key === ']' ? BRUSH_SCALE_STEP : 1 / BRUSH_SCALE_STEP);
     else if (key === 'o') actions.openModel();

@@ -62,6 +62,9 @@ export class Viewport {
     this.controls.enableDamping = false;
     this.controls.zoomToCursor = true;
     this.controls.addEventListener('change', () => this.requestRender());
+    // OrbitControls writes `cursor: auto` on the canvas when it connects; the stylesheet's cursors
+    // (crosshair to paint, grab over a stroke or the corner sphere) need it gone.
+    canvas.style.removeProperty('cursor');
 
     new ResizeObserver(() => this.resize()).observe(canvas);
     this.resize();
@@ -124,6 +127,12 @@ export class Viewport {
   toNdc(clientX: number, clientY: number): [number, number] {
     const rect = this.canvas.getBoundingClientRect();
     return [((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1];
+  }
+
+  /** The corner sphere's normalised coordinates of a client position (CornerSphere.normalisedPoint). */
+  cornerPoint(clientX: number, clientY: number, anywhere = false): [number, number] | null {
+    const rect = this.canvas.getBoundingClientRect();
+    return CornerSphere.normalisedPoint(clientX, clientY, { left: rect.left, top: rect.top, width: this.width, height: this.height }, anywhere);
   }
 
   requestRender(): void {

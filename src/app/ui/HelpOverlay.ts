@@ -5,11 +5,14 @@ import { shortcutText } from './dom.ts';
 export const SHORTCUTS: readonly [keys: string, what: string][] = [
   ['B', 'Diffuse brush'],
   ['V', 'Select stroke'],
+  ['R', 'Rotate lighting'],
   ['[  ]', 'Smaller / larger brush'],
   ['Left-drag', 'Paint with the active brush'],
   ['Click a stroke', 'Select it (Select stroke); Brush color and intensity then recolour it'],
   ['Drag a stroke', 'Slide it over the surface (Select stroke; a left-drag elsewhere orbits)'],
   ['Delete, Backspace', 'Delete the selected stroke'],
+  ['Drag on the model', 'Turn the whole lighting so the grabbed highlight or shadow follows the cursor (Rotate lighting)'],
+  ['Drag the corner sphere', 'Turn the whole lighting like a trackball (any tool)'],
   ['Right-drag, Alt+left-drag', 'Orbit the camera'],
   ['Middle-drag, Shift+right-drag', 'Pan'],
   ['Wheel', 'Zoom'],
@@ -19,7 +22,7 @@ export const SHORTCUTS: readonly [keys: string, what: string][] = [
   ['O', 'Open model'],
   ['E', 'Export environment'],
   ['F', 'Frame the model'],
-  ['Esc', 'Cancel a drag or computation / close this / deselect / put the tool down'],
+  ['Esc', 'Cancel a drag, a rotation or a computation / close this / deselect / put the tool down'],
   ['?', 'Show or hide this help'],
 ];
 

@@ -2,9 +2,12 @@
 // back through `setPref`; design settings become design edits (undoable, autosaved). The brush
 // colour and intensity go to the host, which either keeps them as preferences or, with a stroke
 // selected, recolours it: live on `input`, one undo step on `change`. The panel shows what the
-// current state says after every undo, redo or file opened.
+// current state says after every undo, redo or file opened. The Yaw / Pitch / Roll fields show the
+// lighting rotation (live while it is dragged) and edit it on `change`, one undo step each.
 
-import type { Session } from '../../core/formats/Session.ts';
+import type { Quaternion, Session } from '../../core/formats/Session.ts';
+import { isIdentityRotation } from '../../core/design/lightingRotation.ts';
+import { ROTATION_AXES, anglesInDegrees, formatDegrees, type RotationAxis } from '../rotationFields.ts';
 import type { DesignEdit } from '../DesignDocument.ts';
 import { triangleCount, vertexCount } from '../../core/mesh/TriangleMesh.ts';
 import { albedoFromHex, hexFromAlbedo } from '../colorPick.ts';
@@ -22,6 +25,9 @@ export interface PanelHandlers {
   editSession(edit: (session: Session) => DesignEdit): void;
   brushColor(hex: string, phase: EditPhase): void;
   brushIntensity(value: number, phase: EditPhase): void;
+  /** A rotation field settled on a value (degrees). */
+  rotationAngle(axis: RotationAxis, degrees: number): void;
+  resetRotation(): void;
 }
 
 export class Panel {
@@ -49,6 +55,16 @@ export class Panel {
         if (valid) handlers.brushIntensity(value, phase);
       });
     }
+    for (const axis of ROTATION_AXES) {
+      const field = this.rotationField(axis);
+      const valid = () => field.value.trim() !== '' && Number.isFinite(Number(field.value));
+      field.addEventListener('input', () => field.setAttribute('aria-invalid', String(!valid())));
+      field.addEventListener('change', () => {
+        field.setAttribute('aria-invalid', String(!valid()));
+        if (valid()) handlers.rotationAngle(axis, Number(field.value));
+      });
+    }
+    ui.resetRotation.addEventListener('click', () => handlers.resetRotation());
     ui.brushRadius.addEventListener('input', () => setPref('brushRadius', Number(ui.brushRadius.value)));
     ui.exposure.addEventListener('input', () => setPref('exposure', Number(ui.exposure.value)));
     ui.immediate.addEventListener('change', () => setPref('immediate', ui.immediate.checked));
@@ -83,6 +99,22 @@ export class Panel {
     const samples = String(session.transfer.samples);
     if (![...ui.samples.options].some((o) => o.value === samples)) ui.samples.add(new Option(samples));
     ui.samples.value = samples;
+    this.showRotation(session.rotation);
+  }
+
+  /** The rotation fields (degrees, one decimal) and whether Reset has anything to do. */
+  showRotation(rotation: Quaternion): void {
+    const angles = anglesInDegrees(rotation);
+    ROTATION_AXES.forEach((axis, k) => {
+      const field = this.rotationField(axis);
+      field.value = formatDegrees(angles[k]);
+      field.setAttribute('aria-invalid', 'false');
+    });
+    this.ui.resetRotation.disabled = isIdentityRotation(rotation);
+  }
+
+  private rotationField(axis: RotationAxis): HTMLInputElement {
+    return axis === 'yaw' ? this.ui.rotationYaw : axis === 'pitch' ? this.ui.rotationPitch : this.ui.rotationRoll;
   }
 
   showModel(model: LoadedModel): void {

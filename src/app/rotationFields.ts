@@ -1,0 +1,44 @@
+// The lighting rotation as the panel's Yaw / Pitch / Roll fields show it: degrees of the core's
+// intrinsic Y-X-Z angles (src/core/rotation/quaternion.ts: yaw about +Y, pitch about +X, roll
+// about +Z). Editing one field keeps the other two angles exactly as the rotation has them (not
+// as rounded on screen), so typing a yaw never nudges the pitch or roll.
+
+import type { Quaternion } from '../core/formats/Session.ts';
+import { quaternionFromYawPitchRoll, yawPitchRollFromQuaternion } from '../core/rotation/quaternion.ts';
+
+export const ROTATION_AXES = ['yaw', 'pitch', 'roll'] as const;
+export type RotationAxis = (typeof ROTATION_AXES)[number];
+
+const DEGREES = 180 / Math.PI;
+
+/** [yaw, pitch, roll] of q in degrees (pitch in [−90, 90], yaw and roll in (−180, 180]). */
+export function anglesInDegrees(q: Quaternion): [number, number, number] {
+  const [yaw, pitch, roll] = yawPitchRollFromQuaternion(q);
+  return [yaw * DEGREES, pitch * DEGREES, roll * DEGREES];
+}
+
+/** q with one angle replaced by `degrees` (the other two kept exactly), canonical. */
+export function withAngle(q: Quaternion, axis: RotationAxis, degrees: number): Quaternion {
+  if (!Number.isFinite(degrees)) throw new RangeError(`rotation: ${axis} must be a finite number of degrees, got ${degrees}`);
+  const angles = yawPitchRollFromQuaternion(q);
+  angles[ROTATION_AXES.indexOf(axis)] = degrees / DEGREES;
+  return canonicalRotation(quaternionFromYawPitchRoll(angles[0], angles[1], angles[2]));
+}
+
+/** The same rotation with w ≥ 0 (q and −q turn alike; one spelling keeps saved files tidy). */
+export function canonicalRotation(q: Quaternion): Quaternion {
+  const length = Math.hypot(q[0], q[1], q[2], q[3]);
+  const s = (q[3] < 0 ? -1 : 1) / length;
+  return [q[0] * s, q[1] * s, q[2] * s, q[3] * s];
+}
+
+/** Whether two rotations are written the same (an edit that changes nothing records nothing). */
+export function sameRotation(a: readonly number[], b: readonly number[]): boolean {
+  return a.length === b.length && a.every((x, k) => x === b[k]);
+}
+
+/** An angle as a field shows it: at most one decimal, never "-0". */
+export function formatDegrees(degrees: number): string {
+  const rounded = Math.round(degrees * 10) / 10;
+  return String(rounded === 0 ? 0 : rounded);
+}
