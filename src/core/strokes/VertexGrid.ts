@@ -1,4 +1,4 @@
-// A uniform hash grid over the mesh's surface vertices, for "which vertices lie within r of this
+// A uniform grid, hashed, over the mesh's surface vertices, for "which vertices lie within r of this
 // segment" queries while painting. Vertices that no face uses (zero normal) are not on the
 // surface and are left out, so a brush can never paint them.
 
@@ -7,10 +7,15 @@ import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
 export class VertexGrid {
   readonly cellSize: number;
   private readonly origin: Float64Array;
-  private readonly dims: Int32Array;
-  /** cellStart[c] … cellStart[c + 1] index `cellVertices` for cell c (CSR layout). */
-  private readonly cellStart: Uint32Array;
-  private readonly cellVertices: Uint32Array;
+  private readonly dims: Float64Array;
+  // Only occupied cells cost memory: a dense grid of ~2 vertices per occupied cell would grow
+  // like V^1.5 (833 MiB of cell offsets for 2.2M vertices). Cells are hashed into
+  // 2^k ≥ V/2 buckets; a bucket's vertices are bucketStart[b] … bucketStart[b + 1] in
+  // `bucketVertices`, with their cell keys beside them to tell colliding cells apart.
+  private readonly bucketMask: number;
+  private readonly bucketStart: Uint32Array;
+  private readonly bucketVertices: Uint32Array;
+  private readonly bucketCells: Float64Array;
 
   /** `cellSize` defaults to about two surface vertices per occupied cell. */
   constructor(
@@ -36,23 +41,28 @@ export class VertexGrid {
     // occupied cell means cells of diagonal / √(V/2).
     this.cellSize = cellSize ?? diagonal / Math.max(1, Math.sqrt(surfaceCount / 2));
     this.origin = new Float64Array(lo);
-    this.dims = new Int32Array(3);
+    this.dims = new Float64Array(3);
     for (let k = 0; k < 3; k++) this.dims[k] = Math.max(1, Math.ceil((hi[k] - lo[k]) / this.cellSize) + 1);
-    const cellCount = this.dims[0] * this.dims[1] * this.dims[2];
-    const cellOf = new Uint32Array(count);
-    const counts = new Uint32Array(cellCount + 1);
+    let buckets = 1;
+    while (buckets < surfaceCount / 2) buckets *= 2;
+    this.bucketMask = buckets - 1;
+    const cellOf = new Float64Array(count);
+    const counts = new Uint32Array(buckets + 1);
     for (let v = 0; v < count; v++) {
       if (!isSurfaceVertex(normals, v)) continue;
-      cellOf[v] = this.cellIndex(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
-      counts[cellOf[v] + 1]++;
+      cellOf[v] = this.cellKey(positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]);
+      counts[this.bucketOf(cellOf[v]) + 1]++;
     }
-    for (let c = 0; c < cellCount; c++) counts[c + 1] += counts[c];
-    this.cellStart = counts.slice();
-    this.cellVertices = new Uint32Array(surfaceCount);
+    for (let b = 0; b < buckets; b++) counts[b + 1] += counts[b];
+    this.bucketStart = counts.slice();
+    this.bucketVertices = new Uint32Array(surfaceCount);
+    this.bucketCells = new Float64Array(surfaceCount);
     const fill = counts; // reuse as running offsets
     for (let v = 0; v < count; v++) {
       if (!isSurfaceVertex(normals, v)) continue;
-      this.cellVertices[fill[cellOf[v]]++] = v;
+      const slot = fill[this.bucketOf(cellOf[v])]++;
+      this.bucketVertices[slot] = v;
+      this.bucketCells[slot] = cellOf[v];
     }
   }
 
@@ -61,8 +71,18 @@ export class VertexGrid {
     return Math.min(this.dims[k] - 1, Math.max(0, c));
   }
 
-  private cellIndex(x: number, y: number, z: number): number {
+  /** Cell (x, y, z) as one integer key, exact in a double (dims³ ≪ 2^53 for any real mesh). */
+  private cellKey(x: number, y: number, z: number): number {
     return (this.axisCell(z, 2) * this.dims[1] + this.axisCell(y, 1)) * this.dims[0] + this.axisCell(x, 0);
+  }
+
+  /** A multiplicative hash of the key's two 32-bit halves, masked to a bucket. */
+  private bucketOf(key: number): number {
+    const low = key % 4294967296;
+    const high = (key - low) / 4294967296;
+    let h = Math.imul(low | 0, 0x9e3779b1) ^ Math.imul((high | 0) + 0x7f4a7c15, 0x85ebca77);
+    h ^= h >>> 15;
+    return (h >>> 0) & this.bucketMask;
   }
 
   /**
@@ -85,8 +105,10 @@ export class VertexGrid {
         const rowBase = (z * this.dims[1] + y) * this.dims[0];
         for (let x = lo[0]; x <= hi[0]; x++) {
           const cell = rowBase + x;
-          for (let p = this.cellStart[cell]; p < this.cellStart[cell + 1]; p++) {
-            const v = this.cellVertices[p];
+          const bucket = this.bucketOf(cell);
+          for (let p = this.bucketStart[bucket]; p < this.bucketStart[bucket + 1]; p++) {
+            if (this.bucketCells[p] !== cell) continue;
+            const v = this.bucketVertices[p];
             const px = positions[3 * v] - a[0], py = positions[3 * v + 1] - a[1], pz = positions[3 * v + 2] - a[2];
             // Closest point on the segment: a + t·(b − a), t clamped to [0, 1].
             let t = abLenSq > 0 ? (px * abx + py * aby + pz * abz) / abLenSq : 0;
