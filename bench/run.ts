@@ -6,6 +6,7 @@ import { solveBench } from './solve.ts';
 import { specularBench } from './specular.ts';
 import { rotationBench } from './rotation.ts';
 import { dragBench } from './drag.ts';
+import { appMemoryBench } from './appMemory.ts';
 
 const log = (line: string) => console.log(line);
 log(`# Illumination Brush benchmarks — ${new Date().toISOString()}`);
@@ -17,6 +18,7 @@ const benches: [string, (log: (line: string) => void) => Promise<void>][] = [
   ['drag', dragBench],
   ['specular', specularBench],
   ['prt', prtBench],
+  ['appMemory', appMemoryBench], // builds the app and drives Chromium: a few minutes
 ];
 for (const [name, bench] of benches) {
   if (only && only !== name) continue;
