@@ -7,6 +7,7 @@ import { specularBench } from './specular.ts';
 import { rotationBench } from './rotation.ts';
 import { dragBench } from './drag.ts';
 import { appMemoryBench } from './appMemory.ts';
+import { frameTimeBench } from './frameTime.ts';
 
 const log = (line: string) => console.log(line);
 log(`# Illumination Brush benchmarks — ${new Date().toISOString()}`);
@@ -18,6 +19,7 @@ const benches: [string, (log: (line: string) => void) => Promise<void>][] = [
   ['drag', dragBench],
   ['specular', specularBench],
   ['prt', prtBench],
+  ['frameTime', frameTimeBench], // Chromium, SwiftShader: CPU rendering
   ['appMemory', appMemoryBench], // builds the app and drives Chromium: a few minutes
 ];
 for (const [name, bench] of benches) {

@@ -94,7 +94,10 @@ describe('files and autosave', () => {
     const downloads: Download[] = [];
     page.on('download', (d) => downloads.push(d));
     await page.getByRole('button', { name: 'Export environment' }).click();
-    await expect.poll(() => downloads.length).toBe(2);
+    // With the diffuse and specular parts on their own (no specular light painted here: the
+    // environment is the diffuse light alone; e2e/specular.e2e.ts checks the sum).
+    await expect.poll(() => downloads.length).toBe(4);
+    expect(downloads.map((d) => d.suggestedFilename()).sort()).toEqual(['diffuse.hdr', 'environment.hdr', 'lighting.json', 'specular.hdr']);
     page.removeAllListeners('download');
     const byName = new Map(downloads.map((d) => [d.suggestedFilename(), d]));
     const hdrBytes = await downloadText(byName.get('environment.hdr')!);

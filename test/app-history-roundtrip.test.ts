@@ -5,6 +5,8 @@
 //   - every undo gives back the serialisation recorded before that edit, every redo the one after;
 //   - undoing all the way gives the original text, redoing all the way the final one;
 //   - the final text parses back to a session that serialises to the same bytes (extra.ui kept).
+// The edits include specular strokes (eye and painting view) and the specular material and cube
+// size fields (model, shininess, roughness, specular colour, face size).
 import { describe, expect, test } from 'vitest';
 import fc from 'fast-check';
 import { parseSession, serializeSession } from '../src/core/formats/sessionFile.ts';
@@ -15,6 +17,10 @@ import { freshStrokeId, type DesignState, type LoadedModel } from '../src/app/De
 import { targetRadianceFromPick } from '../src/app/colorPick.ts';
 import { recoloured, renamed, strokeUi, withHidden, withPickedColor } from '../src/app/strokeUi.ts';
 import { sameRotation, withAngle } from '../src/app/rotationFields.ts';
+import { withPaintingView } from '../src/app/paintingView.ts';
+import { withLobeChange } from '../src/app/ui/SpecularPanel.ts';
+import { albedoFromHex } from '../src/app/colorPick.ts';
+import { ggxRoughnessMatchingShininess } from '../src/core/specular/SpecularMaterial.ts';
 
 const tinyMesh: TriangleMesh = { positions: new Float32Array(9), normals: new Float32Array(9), indices: new Uint32Array([0, 1, 2]) };
 const modelA: LoadedModel = { ref: 'builtin:bunny', mesh: tinyMesh };
@@ -76,6 +82,11 @@ const opArb = fc.oneof(
   { weight: 2, arbitrary: fc.record({ t: fc.constant('delete' as const), pick: fc.nat() }) },
   { weight: 2, arbitrary: fc.record({ t: fc.constant('move' as const), pick: fc.nat(), to: fc.integer({ min: -2, max: 14 }) }) },
   { weight: 1, arbitrary: fc.record({ t: fc.constant('albedo' as const), albedo: vec3Arb }) },
+  // The Specular brush (a stroke with its eye and painting view) and the specular material fields.
+  { weight: 2, arbitrary: fc.record({ t: fc.constant('paintSpecular' as const), hex: hexArb, intensity: fc.double({ min: 0, max: 4, noNaN: true }), exposure: fc.constantFrom(0, -2), points: fc.array(pointArb, { minLength: 1, maxLength: 6 }), eye: vec3Arb, target: vec3Arb, fov: fc.double({ min: 10, max: 90, noNaN: true }) }) },
+  { weight: 1, arbitrary: fc.record({ t: fc.constant('lobe' as const), model: fc.option(fc.constantFrom('phong' as const, 'ggx' as const)), shininess: fc.option(fc.integer({ min: 1, max: 200 })), roughness: fc.option(fc.double({ min: 0.01, max: 1, noNaN: true })) }) },
+  { weight: 1, arbitrary: fc.record({ t: fc.constant('specularColor' as const), hex: hexArb }) },
+  { weight: 1, arbitrary: fc.record({ t: fc.constant('faceSize' as const), size: fc.constantFrom(128, 256, 512, 1024) }) },
   { weight: 1, arbitrary: fc.record({ t: fc.constant('solver' as const), bands: fc.integer({ min: 1, max: 8 }), nonNegative: fc.boolean(), adaptive: fc.boolean() }) },
   { weight: 1, arbitrary: fc.record({ t: fc.constant('transfer' as const), shadows: fc.boolean(), samples: fc.constantFrom(64, 256, 1024) }) },
   { weight: 1, arbitrary: fc.record({ t: fc.constant('rotation' as const), q: fc.tuple(unit, unit, unit, unit) }) },
@@ -170,6 +181,56 @@ function resolve(op: Exclude<Op, { t: 'undo' | 'redo' }>, state: DesignState): {
         reference: (s) => {
           const [moved] = s.strokes.splice(at(s), 1);
           s.strokes.splice(Math.min(s.strokes.length, Math.max(0, op.to)), 0, moved);
+          return s;
+        },
+      };
+    }
+    case 'paintSpecular': {
+      const id = freshStrokeId(strokes);
+      const view = { position: op.eye, target: op.target, up: [0, 1, 0] as Vec3, fov: op.fov };
+      // As App does it: the brush makes the stroke specular with its view, the end keeps the pick.
+      const painted = withPickedColor(withPaintingView({ id, kind: 'diffuse', color: [0, 0, 0], path: op.points, radius: 0.25 }, view), op.hex, op.intensity, op.exposure);
+      return {
+        edit: { kind: 'addStroke', stroke: painted },
+        reference: (s) => {
+          const fresh: Json = { id, kind: 'specular', color: [0, 0, 0], path: JSON.parse(JSON.stringify(op.points)), radius: 0.25, eye: [...op.eye] };
+          fresh.extra = { ui: { view: { target: [...op.target], up: [0, 1, 0], fov: op.fov } } };
+          refRecolour(fresh, op.hex, op.intensity, op.exposure);
+          s.strokes.push(fresh);
+          return s;
+        },
+      };
+    }
+    case 'lobe': {
+      const change = { model: op.model ?? undefined, shininess: op.shininess ?? undefined, roughness: op.roughness ?? undefined };
+      const material = withLobeChange(session.material, change);
+      if (JSON.stringify(material) === JSON.stringify(session.material)) return null; // App: no edit
+      return {
+        edit: { kind: 'material', material },
+        reference: (s) => {
+          const m = s.material;
+          const kept = m.extra?.roughness;
+          const model = change.model ?? m.extra?.model ?? 'phong';
+          const roughness = change.roughness ?? (typeof kept === 'number' ? kept : ggxRoughnessMatchingShininess(m.shininess));
+          m.extra = { ...(m.extra ?? {}), model };
+          if (model === 'ggx') m.extra.roughness = roughness;
+          m.shininess = change.shininess ?? m.shininess;
+          return s;
+        },
+      };
+    }
+    case 'specularColor': {
+      const specular = albedoFromHex(op.hex);
+      if (specular.every((c, k) => c === session.material.specular[k])) return null;
+      return { edit: { kind: 'material', material: { ...session.material, specular } }, reference: (s) => ((s.material.specular = specular), s) };
+    }
+    case 'faceSize': {
+      const current = (session.extra?.specular as { faceSize?: number } | undefined)?.faceSize ?? 128;
+      if (current === op.size) return null;
+      return {
+        edit: { kind: 'specularFaceSize', faceSize: op.size },
+        reference: (s) => {
+          s.extra = { ...(s.extra ?? {}), specular: { ...(s.extra?.specular ?? {}), faceSize: op.size } };
           return s;
         },
       };

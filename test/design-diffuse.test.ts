@@ -151,4 +151,16 @@ describe('DiffuseDesign', () => {
     // And back up to 5 bands: the equations are rebuilt at the larger size.
     expect(broad.solve({ ...settings, bands: 5 }, identity).bands).toBeGreaterThan(3);
   });
+
+  test('a growing specular stroke paints no diffuse targets', () => {
+    const design = new DiffuseDesign(mesh, transfer, 3, albedo);
+    const path = Array.from({ length: 6 }, (_, k) => ({ face: 10 * k, bary: [0.2, 0.3, 0.5] as Vec3 }));
+    for (let k = 1; k <= path.length; k++) {
+      design.updateLastStroke({ id: 'shine', kind: 'specular', color: [2, 2, 2], eye: [0, 0, 4], path: path.slice(0, k), radius: 0.3 });
+    }
+    expect(design.paintedVertexCount).toBe(0);
+    design.updateLastStroke({ id: 'warm', kind: 'diffuse', color: [1, 0.6, 0.2], path, radius: 0.3 });
+    expect(design.paintedVertexCount).toBe(design.targets().vertices.length);
+    expect(design.paintedVertexCount).toBeGreaterThan(0);
+  });
 });

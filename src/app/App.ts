@@ -4,6 +4,8 @@
 // being painted, recoloured in the picker or dragged) are shown without touching the document and
 // become one step when they end. So do rotations of the lighting being dragged (Rotate lighting on
 // the model, or the corner sphere): live on screen and in the rotation fields, one step on release.
+// The Specular brush paints highlights from the current view (paper §3.1); selecting a specular
+// stroke flies the camera back to the view it was painted from.
 
 import { serializeSession, parseSession } from '../core/formats/sessionFile.ts';
 import type { Quaternion, Session, Stroke, Vec3 } from '../core/formats/Session.ts';
@@ -20,11 +22,16 @@ import { TransferService } from './TransferService.ts';
 import { saveModel, saveSessionText } from './autosave.ts';
 import { bindKeys } from './keyboard.ts';
 import { readPrefs, writePrefs, type Prefs } from './prefs.ts';
-import { baseName, download, exportEnvironment, isMeshFileName, modelFromFiles } from './files.ts';
+import { EXPORT_WIDTH, baseName, download, isMeshFileName, modelFromFiles } from './files.ts';
+import { cubeFiles, environmentFiles, type CubeFileFormat, type CubeLayout, type OutputFile } from './specularExport.ts';
+import { paintingViewOf } from './paintingView.ts';
+import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
+import { installDebugHook } from './debugHook.ts';
 import {
   BUILTIN_PREFIX, builtinModel, defaultState, namesModel, restoreAutosave, sessionOn, stateFromSessionUrl, type PendingSession,
 } from './sessionLoading.ts';
-import { DiffuseBrushTool } from './tools/DiffuseBrushTool.ts';
+import { DiffuseBrushTool, type BrushHost } from './tools/DiffuseBrushTool.ts';
+import { SpecularBrushTool } from './tools/SpecularBrushTool.ts';
 import { SelectStrokeTool } from './tools/SelectStrokeTool.ts';
 import { StrokeDrag } from './tools/StrokeDrag.ts';
 import { RotateLightingTool } from './tools/RotateLightingTool.ts';
@@ -38,12 +45,14 @@ import { Panorama } from './ui/Panorama.ts';
 import { StatusBar } from './ui/StatusBar.ts';
 import { bindFileDrop } from './ui/fileDrop.ts';
 import { Panel, describeMesh, type EditPhase } from './ui/Panel.ts';
+import { SpecularPanel, findSpecularControls } from './ui/SpecularPanel.ts';
+import { CrossView } from './ui/CrossView.ts';
 
 const DEFAULT_SAMPLES = 1024;
 
 const plural = (n: number, word: string) => `${n.toLocaleString('en')} ${word}${n === 1 ? '' : 's'}`;
 
-type Tool = 'diffuse' | 'select' | 'rotate' | null;
+type Tool = 'diffuse' | 'specular' | 'select' | 'rotate' | null;
 
 const IDENTITY: Quaternion = [0, 0, 0, 1];
 
@@ -64,6 +73,13 @@ export class App {
   private readonly panorama = new Panorama(this.ui.panorama);
   private readonly help = new HelpOverlay(this.ui.help, this.ui.helpList, this.ui.helpClose);
   private readonly brush: DiffuseBrushTool;
+  private readonly specularBrush: SpecularBrushTool;
+  private readonly specularUi = findSpecularControls();
+  private readonly specularPanel: SpecularPanel;
+  private readonly crossView = new CrossView(this.specularUi.cross);
+  /** Specular update times (design update + solve, ms) of the highlight being painted, then of the last one. */
+  private liveUpdates: number[] = [];
+  private liveUpdatesOpen = false;
   private readonly selectTool: SelectStrokeTool;
   private readonly rotateTool: RotateLightingTool;
   private readonly trackball: CornerTrackball;
@@ -100,8 +116,9 @@ export class App {
       immediate: true,
       showStrokes: true,
       showPanorama: false,
+      showCross: false,
     });
-    this.brush = new DiffuseBrushTool(this.ui.viewportWrap, this.ui.canvas, {
+    const brushHost: BrushHost = {
       paintBlocker: () => this.paintBlocker(),
       pick: (x, y) => this.pick(x, y),
       radius: () => this.brushRadiusModelUnits(),
@@ -117,7 +134,9 @@ export class App {
       strokeChanged: (stroke) => this.engine.updateLiveStroke(stroke, this.prefs.immediate),
       strokeEnded: (stroke, reason) => this.strokeEnded(stroke, reason),
       hover: (hit) => this.hover(hit),
-    });
+    };
+    this.brush = new DiffuseBrushTool(this.ui.viewportWrap, this.ui.canvas, brushHost);
+    this.specularBrush = new SpecularBrushTool(this.ui.viewportWrap, this.ui.canvas, { ...brushHost, paintingView: () => this.viewport.paintingView() });
     this.selectTool = new SelectStrokeTool(this.ui.viewportWrap, this.ui.canvas, {
       pick: (x, y) => this.pick(x, y),
       strokeAt: (hit) => this.engine.strokeAt(hit.point),
@@ -161,10 +180,13 @@ export class App {
       remove: (id) => this.deleteStroke(id),
     });
     this.engine.onSolved = (report) => this.solved(report);
-    this.engine.onRotated = (lighting) => this.panorama.update(lighting.coefficients, lighting.bands, this.prefs.exposure);
+    this.engine.onRotated = (lighting) => {
+      this.panorama.update(lighting.coefficients, lighting.bands, this.prefs.exposure);
+      this.crossView.update(this.engine.specularLighting, this.prefs.exposure);
+    };
     this.engine.onReadyChanged = (ready) => {
       this.ui.canvas.dataset.ready = String(ready);
-      this.ui.viewportWrap.classList.toggle('painting', ready && this.brush.active);
+      this.ui.viewportWrap.classList.toggle('painting', ready && (this.brush.active || this.specularBrush.active));
     };
     this.panel = new Panel(this.ui, this.prefs, {
       setPref: (key, value) => this.setPref(key, value),
@@ -179,6 +201,19 @@ export class App {
         if (state) this.editRotation(withAngle(state.session.rotation, axis, degrees));
       },
       resetRotation: () => this.editRotation(IDENTITY),
+    });
+    this.specularPanel = new SpecularPanel(this.specularUi, this.prefs.showCross, {
+      editMaterial: (make) => {
+        const state = this.state;
+        if (!state) return;
+        const material = make(state.session.material);
+        // A field settled on what it already said (Enter then blur) is no edit.
+        if (JSON.stringify(material) === JSON.stringify(state.session.material)) this.specularPanel.showSession(state.session);
+        else void this.commit({ kind: 'material', material });
+      },
+      showCross: (show) => this.setPref('showCross', show),
+      editFaceSize: (faceSize) => void this.commit({ kind: 'specularFaceSize', faceSize }),
+      exportCube: (layout, format) => void this.exportCube(layout, format),
     });
     this.applyDisplayPrefs();
     this.bindToolbar();
@@ -195,6 +230,7 @@ export class App {
         else this.setTool(null);
       },
       diffuseBrush: () => this.setTool('diffuse'),
+      specularBrush: () => this.setTool('specular'),
       selectStroke: () => this.setTool('select'),
       rotateLighting: () => this.setTool('rotate'),
       deleteSelected: () => {
@@ -207,6 +243,32 @@ export class App {
       toggleHelp: () => this.help.toggle(),
     });
     bindFileDrop(this.ui.viewportWrap, (files) => this.openFiles(files));
+    installDebugHook({
+      camera: this.viewport.camera,
+      controls: this.viewport.controls,
+      renderer: this.viewport.renderer,
+      canvas: this.ui.canvas,
+      renderNow: () => this.viewport.renderNow(),
+      flying: () => this.viewport.flight.flying,
+      respecular: () => this.engine.solve({ diffuse: false, specular: true }),
+      specularShading: (on) => this.viewport.specular.setShading(on),
+      specular: () => {
+        const lighting = this.engine.specularLighting;
+        if (!lighting) return null;
+        return {
+          strokes: this.state?.session.strokes.filter((s) => s.kind === 'specular').length ?? 0,
+          paintedVertices: lighting.fit.constrained,
+          lights: lighting.lightCount,
+          sources: lighting.sources.count,
+          faceSize: lighting.cube.size,
+          prefilterSize: this.viewport.specular.prefilterSize,
+          solveMs: this.liveUpdates.at(-1) ?? 0,
+          uploadMs: this.viewport.specular.lastUploadMs,
+          fitMaxError: lighting.fit.maxError,
+          updates: [...this.liveUpdates],
+        };
+      },
+    });
     shareLabelTooltips(document);
     localiseShortcuts(document);
   }
@@ -274,6 +336,7 @@ export class App {
   private show(state: DesignState, options: { solve: boolean; frame: boolean }): Promise<void> {
     this.preview = null;
     this.panel.showSession(state.session);
+    this.specularPanel.showSession(state.session);
     this.panel.showModel(state.model);
     this.showStrokes(state);
     this.updateHistoryButtons();
@@ -289,15 +352,20 @@ export class App {
   }
 
   private undo(): void {
-    if (this.brush.drawing || this.selectTool.dragging || this.turning) return;
+    if (this.painting || this.selectTool.dragging || this.turning) return;
     const state = this.doc?.undo();
     if (state) void this.show(state, { solve: this.prefs.immediate, frame: true }).then(() => this.status.show('Undone.'));
   }
 
   private redo(): void {
-    if (this.brush.drawing || this.selectTool.dragging || this.turning) return;
+    if (this.painting || this.selectTool.dragging || this.turning) return;
     const state = this.doc?.redo();
     if (state) void this.show(state, { solve: this.prefs.immediate, frame: true }).then(() => this.status.show('Redone.'));
+  }
+
+  /** A brush stroke is being drawn. */
+  private get painting(): boolean {
+    return this.brush.drawing || this.specularBrush.drawing;
   }
 
   /** Shows a state that is not (yet) in the document, at most once per animation frame. */
@@ -309,7 +377,7 @@ export class App {
     requestAnimationFrame(() => {
       this.previewQueued = false;
       const preview = this.preview;
-      if (preview) void this.engine.apply(preview, { solve: this.prefs.immediate }).catch((error: Error) => this.status.error(error.message));
+      if (preview) void this.engine.apply(preview, { solve: this.prefs.immediate, live: true }).catch((error: Error) => this.status.error(error.message));
     });
   }
 
@@ -364,7 +432,9 @@ export class App {
     this.strokeList.show(next.session.strokes);
     this.autosave(next);
     this.updateHistoryButtons();
-    this.status.show(`Painted stroke ${stroke.id} (${stroke.path!.length} points).${this.prefs.immediate ? '' : ' Press Solve to update the light.'}`);
+    const what = stroke.kind === 'specular' ? 'highlight' : 'stroke';
+    this.status.show(`Painted ${what} ${stroke.id} (${stroke.path!.length} points).${this.prefs.immediate ? '' : ' Press Solve to update the light.'}`);
+    this.liveUpdatesOpen = false;
   }
 
   private hover(hit: SurfaceHit | null): void {
@@ -375,30 +445,51 @@ export class App {
 
   private solved(report: SolveReport): void {
     const { lighting } = report;
+    if (report.specular) this.specularSolved(report.specular.lighting, report.specular.milliseconds);
     this.panorama.update(lighting.coefficients, lighting.bands, this.prefs.exposure);
     const n = lighting.bands * lighting.bands;
-    this.ui.lightingReadout.textContent = this.engine.stale
-      ? `${report.paintedVertices.toLocaleString('en')} painted vertices · out of date: press Solve`
-      : `${lighting.bands} bands (${n} coefficients) · ${report.paintedVertices.toLocaleString('en')} painted vertices · solved in ${report.milliseconds.toFixed(1)} ms`;
+    if (!this.engine.stale && report.diffuse) this.ui.lightingReadout.textContent = `${lighting.bands} bands (${n} coefficients) · ${report.paintedVertices.toLocaleString('en')} painted vertices · solved in ${report.milliseconds.toFixed(1)} ms`;
+    else if (this.engine.stale) this.ui.lightingReadout.textContent = `${report.paintedVertices.toLocaleString('en')} painted vertices · out of date: press Solve`;
     this.ui.solve.classList.toggle('stale', this.engine.stale);
     if (!this.engine.stale) this.ui.canvas.dataset.solves = String(++this.solves);
+  }
+
+  /** The specular readout and the cross view after a specular solve. */
+  private specularSolved(lighting: SpecularLighting, milliseconds: number): void {
+    if (this.specularBrush.drawing) {
+      if (!this.liveUpdatesOpen) this.liveUpdates = [];
+      this.liveUpdatesOpen = true;
+      this.liveUpdates.push(milliseconds);
+      if (this.liveUpdates.length > 64) this.liveUpdates.shift();
+    }
+    this.crossView.update(lighting, this.prefs.exposure);
+    this.specularPanel.showSolvedSize(lighting.cube.size);
+    const { fit } = lighting;
+    this.specularUi.cross.dataset.lights = String(lighting.lightCount);
+    this.specularPanel.showReadout(fit.constrained === 0
+      ? 'No highlights painted: paint with the Specular brush.'
+      : `${lighting.lightCount.toLocaleString('en')} lights in a ${lighting.cube.size}² cube · ${fit.constrained.toLocaleString('en')} painted vertices within ` +
+        `${fit.maxError.toPrecision(2)} of their colour from the painting eyes · solved in ${milliseconds.toFixed(1)} ms`);
   }
 
   private setTool(tool: Tool): void {
     if (tool !== 'select' && this.selected) this.select(null);
     this.tool = tool;
     this.brush.active = tool === 'diffuse';
+    this.specularBrush.active = tool === 'specular';
     this.selectTool.active = tool === 'select';
     this.rotateTool.active = tool === 'rotate';
     this.ui.toolDiffuse.setAttribute('aria-pressed', String(tool === 'diffuse'));
+    this.ui.toolSpecular.setAttribute('aria-pressed', String(tool === 'specular'));
     this.ui.toolSelect.setAttribute('aria-pressed', String(tool === 'select'));
     this.ui.toolRotate.setAttribute('aria-pressed', String(tool === 'rotate'));
     this.ui.viewportWrap.classList.toggle('rotate-tool', tool === 'rotate');
     if (tool === 'rotate') this.status.show('Rotate lighting: press on a highlight or a shadow on the model and drag it where you want it. Esc during the drag puts the light back.');
-    this.ui.viewportWrap.classList.toggle('painting', tool === 'diffuse' && this.engine.ready);
+    this.ui.viewportWrap.classList.toggle('painting', (tool === 'diffuse' || tool === 'specular') && this.engine.ready);
     this.ui.viewportWrap.classList.toggle('selecting', tool === 'select');
     if (tool !== 'select') this.ui.viewportWrap.classList.remove('over-stroke');
-    if (tool !== 'diffuse') this.hover(null);
+    if (tool === 'specular') this.status.show('Specular brush: paint a highlight where you want to see one from here; the light is placed so that it shows there from this view.');
+    if (tool !== 'diffuse' && tool !== 'specular') this.hover(null);
   }
 
   // ——— strokes as objects ———
@@ -415,10 +506,29 @@ export class App {
     const stroke = this.selectedStroke();
     if (stroke) {
       const { name } = strokeUi(stroke);
+      const view = isHidden(stroke) ? null : this.paintingViewOf(stroke);
+      // Paper §3.1: a specular stroke is edited from where it was painted, so go back there.
+      if (view) {
+        void this.viewport.flyTo(view).then((arrived) => {
+          const state = this.state;
+          if (arrived && state) this.setPref('camera', { model: state.session.mesh, pose: this.viewport.getPose() });
+        });
+      }
       this.status.show(isHidden(stroke)
         ? `Selected ${name} (hidden: show it in the stroke list to see it on the model).`
-        : `Selected ${name}: Brush color and intensity recolour it, drag it on the model to move it, Delete removes it.`);
+        : `Selected ${name}${view ? ', seen from where it was painted' : ''}: Brush color and intensity recolour it, drag it on the model to move it, Delete removes it.`);
     }
+  }
+
+  /** The view a specular stroke was painted from (strokes from files: looking at the model's centre). */
+  private paintingViewOf(stroke: Stroke) {
+    const centre = this.engine.view?.geometry.boundingSphere?.center;
+    const camera = this.viewport.camera;
+    return paintingViewOf(stroke, {
+      target: centre ? [centre.x, centre.y, centre.z] : (this.viewport.controls.target.toArray() as Vec3),
+      up: camera.up.toArray() as Vec3,
+      fov: camera.fov,
+    });
   }
 
   private selectedStroke(): Stroke | null {
@@ -491,6 +601,7 @@ export class App {
     const stroke = this.state?.session.strokes.find((s) => s.id === id);
     const view = this.engine.view;
     if (!stroke || !view || !this.state) return false;
+    this.viewport.flight.cancel(); // the drag is laid out in the view it starts in
     const refusal = StrokeDrag.refusal(stroke);
     if (refusal) {
       this.status.show(refusal);
@@ -545,7 +656,7 @@ export class App {
   /** Starts a live rotation from the document's; false when another drag is going on. */
   private beginRotation(kind: 'surface' | 'trackball', drag: RotationDrag | null): boolean {
     const state = this.state;
-    if (!state || this.turning || this.brush.drawing || this.selectTool.dragging) return false;
+    if (!state || this.turning || this.painting || this.selectTool.dragging) return false;
     this.turning = { kind, start: state.session.rotation, live: state.session.rotation, drag };
     this.ui.viewportWrap.classList.add('turning');
     this.hover(null);
@@ -683,10 +794,34 @@ export class App {
     this.status.show(`Saved design.ibsession.json (${plural(state.session.strokes.length, 'stroke')}, model ${state.session.mesh}).`);
   }
 
+  private downloadAll(files: OutputFile[]): void {
+    for (const file of files) download(file.name, file.bytes, file.type);
+  }
+
+  /** environment.hdr (diffuse + specular), diffuse.hdr, specular.hdr and lighting.json. */
   private exportEnvironment(): void {
     try {
-      exportEnvironment(this.engine.lighting);
-      this.status.show(`Exported environment.hdr and lighting.json (${this.engine.lighting.bands} bands)${this.engine.stale ? ': the light shown is out of date, press Solve and export again for the latest strokes' : ''}.`);
+      const specular = this.engine.specularForExport();
+      this.downloadAll(environmentFiles(this.engine.lighting, specular, EXPORT_WIDTH));
+      const lights = specular?.lightCount ?? 0;
+      this.status.show(`Exported environment.hdr (diffuse + ${lights} specular light${lights === 1 ? '' : 's'}), diffuse.hdr, specular.hdr and lighting.json (${this.engine.lighting.bands} bands)` +
+        `${this.engine.stale ? ': the light shown is out of date, press Solve and export again for the latest strokes' : ''}.`);
+    } catch (error) {
+      this.status.error(`Export failed: ${(error as Error).message}`);
+    }
+  }
+
+  /** The specular cube as a vertical cross or six faces, HDR or EXR. */
+  private async exportCube(layout: CubeLayout, format: CubeFileFormat): Promise<void> {
+    const specular = this.engine.specularForExport();
+    if (!specular) {
+      this.status.show('There is no specular light yet: it is solved once the light transport is ready.');
+      return;
+    }
+    try {
+      const files = await cubeFiles(specular, layout, format);
+      this.downloadAll(files);
+      this.status.show(`Exported ${files.length === 1 ? files[0].name : `${files[0].name} … ${files[files.length - 1].name}`} (${specular.cube.size}² faces, ${specular.lightCount} lights).`);
     } catch (error) {
       this.status.error(`Export failed: ${(error as Error).message}`);
     }
@@ -704,6 +839,7 @@ export class App {
   private bindToolbar(): void {
     const { ui } = this;
     ui.toolDiffuse.addEventListener('click', () => this.setTool('diffuse'));
+    ui.toolSpecular.addEventListener('click', () => this.setTool('specular'));
     ui.toolSelect.addEventListener('click', () => this.setTool('select'));
     ui.toolRotate.addEventListener('click', () => this.setTool('rotate'));
     ui.openModel.addEventListener('click', () => ui.modelFile.click());
@@ -749,6 +885,8 @@ export class App {
     this.viewport.corner.setExposure(prefs.exposure);
     this.panorama.setVisible(prefs.showPanorama);
     this.panorama.update(this.engine.lighting.coefficients, this.engine.lighting.bands, prefs.exposure);
+    this.crossView.setVisible(prefs.showCross);
+    this.crossView.update(this.engine.specularLighting, prefs.exposure);
     if (prefs.immediate && this.engine.stale) this.engine.solve();
     this.viewport.requestRender();
   }

@@ -11,6 +11,7 @@
 import type { Material, Quaternion, Session, SolverSettings, Stroke, TransferSettings } from '../core/formats/Session.ts';
 import type { DesignState } from './DesignState.ts';
 import { History } from './History.ts';
+import { DEFAULT_SPECULAR_FACE_SIZE } from '../core/specular/SpecularMaterial.ts';
 
 export type DesignEdit =
   /** A new stroke, at the end (painted on top) or at `index`. */
@@ -24,6 +25,8 @@ export type DesignEdit =
   | { kind: 'solver'; solver: SolverSettings }
   | { kind: 'transfer'; transfer: TransferSettings }
   | { kind: 'rotation'; rotation: Quaternion }
+  /** The specular cube's smallest face size (session `"specular": {"faceSize": N}`, SpecularMaterial.ts). */
+  | { kind: 'specularFaceSize'; faceSize: number }
   /** Another model, or a session opened from a file: the whole state at once. */
   | { kind: 'replace'; state: DesignState };
 
@@ -88,6 +91,12 @@ export function applyEdit(state: DesignState, edit: DesignEdit): DesignState {
       return edit.transfer === session.transfer ? state : withSessionChange(state, { transfer: edit.transfer });
     case 'rotation':
       return edit.rotation === session.rotation ? state : withSessionChange(state, { rotation: edit.rotation });
+    case 'specularFaceSize': {
+      const settings = session.extra?.specular;
+      const kept = settings && typeof settings === 'object' && !Array.isArray(settings) ? (settings as Record<string, unknown>) : {};
+      if (kept.faceSize === edit.faceSize || (kept.faceSize === undefined && edit.faceSize === DEFAULT_SPECULAR_FACE_SIZE)) return state;
+      return withSessionChange(state, { extra: { ...session.extra, specular: { ...kept, faceSize: edit.faceSize } } });
+    }
     case 'replace':
       return edit.state;
   }

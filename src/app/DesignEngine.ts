@@ -8,6 +8,12 @@
 // `lighting`, C turned by the session rotation, which is what every view shows and Export writes.
 // A rotation alone (a Rotate-lighting drag, the trackball, the fields) only turns C again: no
 // solve, and in deferred mode it does not make the light out of date.
+//
+// The specular half (SpecularEngine.ts, paper §4.2) gets the same visible strokes in the same
+// order, so stroke indices agree between the two designs; its cube of lights is solved with the
+// diffuse light and prefiltered by the viewport. While a stroke is being painted only its own half
+// re-solves (a growing diffuse stroke does not move the specular lights, nor the other way round),
+// and a live specular stroke is prefiltered coarsely until it ends. A rotation turns both halves.
 
 import type { Quaternion, Session, Stroke, SurfacePoint } from '../core/formats/Session.ts';
 import type { TransferOptions } from '../core/prt/transferOptions.ts';
@@ -25,12 +31,26 @@ import type { StatusBar } from './ui/StatusBar.ts';
 import { strokeIndexAt } from './strokePicking.ts';
 import { visibleStrokes } from './strokeUi.ts';
 import type { RotationSource } from './tools/RotationDrag.ts';
+import { SpecularEngine, mergeTargets, type SpecularSolveReport } from './SpecularEngine.ts';
+import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
 
 export interface SolveReport {
   lighting: DesignLighting;
   paintedVertices: number;
   milliseconds: number;
+  /** Whether the diffuse half was solved (false: a live specular stroke re-solved only its half). */
+  diffuse: boolean;
+  /** The specular half, when this report solved it. */
+  specular?: SpecularSolveReport;
 }
+
+/** Which halves a solve re-solves (a live stroke changes only its own). */
+export interface SolveParts {
+  diffuse: boolean;
+  specular: boolean;
+}
+
+const BOTH: SolveParts = { diffuse: true, specular: true };
 
 export class DesignEngine {
   /** The state on screen (its transfer may still be on its way). */
@@ -41,6 +61,13 @@ export class DesignEngine {
   frameLighting: DesignLighting = this.lighting;
   /** True when strokes changed since the lighting was solved (deferred mode). */
   stale = false;
+  /** The specular design, and what it last solved (with the rotation shown). */
+  readonly specular = new SpecularEngine();
+  specularLighting: SpecularLighting | null = null;
+  /** Id of the specular stroke being painted: prefiltered coarsely until it ends. */
+  private liveSpecular: string | null = null;
+  /** The state shown is a live preview (a stroke dragged or recoloured): prefiltered coarsely too. */
+  private livePreview = false;
   view: ModelView | null = null;
   private design: DiffuseDesign | null = null;
   /** The strokes the design holds, in its order: the state's visible strokes, then a live one. */
@@ -74,16 +101,26 @@ export class DesignEngine {
    * Shows `next`. `solve`: re-solve the lighting now (else, in deferred mode, it is marked stale).
    * Resolves when the state is fully applied (its transfer included), or when superseded.
    */
-  async apply(next: DesignState, options: { solve: boolean; frame?: boolean }): Promise<void> {
+  async apply(next: DesignState, options: { solve: boolean; frame?: boolean; live?: boolean }): Promise<void> {
     const previous = this.state;
     this.state = next;
+    this.livePreview = options.live ?? false;
     if (!previous || previous.model !== next.model) {
       this.view = this.viewport.setModel(next.model.mesh);
       if (options.frame) this.viewport.frameModel();
       this.setDesign(null);
       this.transfer = null;
+      this.specularLighting = null;
+      this.viewport.setSpecular(null);
     }
     this.viewport.material.setAlbedo(next.session.material.albedo);
+    let specularRebuilt = false;
+    try {
+      specularRebuilt = this.specular.configure(next.model.mesh, next.session);
+    } catch (error) {
+      this.status.error((error as Error).message); // a material the session reader let through
+    }
+    if (specularRebuilt || !previous || previous.session.strokes !== next.session.strokes) this.specular.setStrokes(visibleStrokes(next.session.strokes));
     const want = transferOptionsOf(next.session);
     const serves = (t: { model: LoadedModel; options: TransferOptions } | null) => t !== null && t.model === next.model && transferCovers(t.options, want);
 
@@ -145,14 +182,21 @@ export class DesignEngine {
     return true;
   }
 
-  /** The stroke being drawn grew (DiffuseDesign.updateLastStroke); re-solves when `solve`. */
+  /**
+   * The stroke being drawn grew (updateLastStroke of both designs); re-solves its half when `solve`.
+   * DiffuseDesign.updateLastStroke claims a grown path whatever its kind, so a specular stroke
+   * reaches it once only, when new (filed to keep the indices, not claimed).
+   */
   updateLiveStroke(stroke: Stroke, solve: boolean): void {
     if (!this.design) return;
-    this.design.updateLastStroke(stroke);
     const last = this.visible.length - 1;
-    if (last >= 0 && this.visible[last].id === stroke.id) this.visible[last] = stroke;
+    const continuing = last >= 0 && this.visible[last].id === stroke.id;
+    if (stroke.kind === 'diffuse' || !continuing) this.design.updateLastStroke(stroke);
+    this.specular.updateLastStroke(stroke);
+    if (continuing) this.visible[last] = stroke;
     else this.visible.push(stroke);
-    if (solve) this.solve();
+    if (stroke.kind === 'specular') this.liveSpecular = stroke.id;
+    if (solve) this.solve({ diffuse: stroke.kind === 'diffuse', specular: stroke.kind === 'specular' });
     else this.markStale();
   }
 
@@ -160,6 +204,10 @@ export class DesignEngine {
   adoptState(next: DesignState): void {
     this.state = next;
     this.visible = visibleStrokes(next.session.strokes);
+    if (this.liveSpecular !== null) {
+      this.liveSpecular = null;
+      if (this.specularLighting) this.viewport.setSpecular(this.specularLighting); // full prefilter
+    }
   }
 
   /** Outlines stroke `id` on the surface (null: none). */
@@ -173,7 +221,7 @@ export class DesignEngine {
   /** Id of the (visible) stroke painting the surface at `point`, or null. */
   strokeAt(point: SurfacePoint): string | null {
     if (!this.design || !this.state) return null;
-    const index = strokeIndexAt(this.state.model.mesh, this.design.targets(), point);
+    const index = strokeIndexAt(this.state.model.mesh, this.paintTargets()!, point);
     return index >= 0 ? this.visible[index].id : null;
   }
 
@@ -182,21 +230,51 @@ export class DesignEngine {
     return this.view?.overlay.selectedVertexCount ?? 0;
   }
 
-  /** Solves the lighting from the painted strokes and shows it. */
-  solve(): void {
+  /** Solves the lighting from the painted strokes (both halves, or `parts`) and shows it. */
+  solve(parts: SolveParts = BOTH): void {
     const state = this.state;
     if (!this.design || !state) return;
     const started = performance.now();
-    try {
-      this.frameLighting = this.design.solve(state.session.solver, IDENTITY_QUATERNION as Quaternion);
-      this.lighting = rotated(this.frameLighting, state.session.rotation);
-    } catch (error) {
-      this.status.error(`Solve failed: ${(error as Error).message}`);
-      return;
+    if (parts.diffuse) {
+      try {
+        this.frameLighting = this.design.solve(state.session.solver, IDENTITY_QUATERNION as Quaternion);
+        this.lighting = rotated(this.frameLighting, state.session.rotation);
+      } catch (error) {
+        this.status.error(`Solve failed: ${(error as Error).message}`);
+        return;
+      }
+    }
+    const milliseconds = performance.now() - started;
+    let specular: SpecularSolveReport | undefined;
+    if (parts.specular) {
+      try {
+        specular = this.specular.solve(state.session.rotation) ?? undefined;
+      } catch (error) {
+        this.status.error(`Specular solve failed: ${(error as Error).message}`);
+      }
+      if (specular) {
+        this.specularLighting = specular.lighting;
+        this.viewport.setSpecular(specular.lighting, { preview: this.liveSpecular !== null || this.livePreview });
+      }
     }
     this.stale = false;
     this.showLighting();
-    this.onSolved?.({ lighting: this.lighting, paintedVertices: this.design.paintedVertexCount, milliseconds: performance.now() - started });
+    this.onSolved?.({ lighting: this.lighting, paintedVertices: this.design.paintedVertexCount, milliseconds, diffuse: parts.diffuse, specular });
+  }
+
+  /**
+   * The specular light for export: solved from scratch (as the command line solves it, light for
+   * light) unless the shown light is out of date (deferred mode), when the shown one is exported.
+   */
+  specularForExport(): SpecularLighting | null {
+    const state = this.state;
+    if (this.stale || !state || !this.design) return this.specularLighting;
+    return this.specular.solve(state.session.rotation, { exact: true })?.lighting ?? this.specularLighting;
+  }
+
+  /** Both designs' painted vertices (marks and picking), or null before the transfer. */
+  private paintTargets() {
+    return this.design ? mergeTargets(this.design.targets(), this.specular.targets()) : null;
   }
 
   /**
@@ -205,6 +283,8 @@ export class DesignEngine {
    */
   showRotation(rotation: Quaternion): DesignLighting {
     this.lighting = rotated(this.frameLighting, rotation);
+    if (this.specularLighting) this.specularLighting = { ...this.specularLighting, rotation: [...rotation] };
+    this.viewport.setSpecularRotation(rotation);
     this.showLighting();
     this.onRotated?.(this.lighting);
     return this.lighting;
@@ -230,17 +310,18 @@ export class DesignEngine {
     this.stale = true;
     this.refreshMarks();
     this.viewport.requestRender();
-    this.onSolved?.({ lighting: this.lighting, paintedVertices: this.design?.paintedVertexCount ?? 0, milliseconds: 0 });
+    this.onSolved?.({ lighting: this.lighting, paintedVertices: this.design?.paintedVertexCount ?? 0, milliseconds: 0, diffuse: false });
   }
 
   private refreshMarks(): void {
     const selected = this.selected === null ? -1 : this.visible.findIndex((s) => s.id === this.selected);
-    this.view?.overlay.update(this.design ? this.design.targets() : null, selected);
+    this.view?.overlay.update(this.paintTargets(), selected);
   }
 
   private setDesignStrokes(strokes: readonly Stroke[]): void {
     this.visible = visibleStrokes(strokes);
     this.design?.setStrokes(this.visible);
+    this.specular.setStrokes(this.visible);
   }
 
   private setDesign(design: DiffuseDesign | null): void {
@@ -268,5 +349,5 @@ function rotated(lighting: DesignLighting, rotation: Quaternion): DesignLighting
 
 /** Whether two sessions differ in nothing the solve reads but the rotation. */
 function onlyRotationDiffers(a: Session, b: Session): boolean {
-  return a.strokes === b.strokes && a.material === b.material && a.solver === b.solver && a.transfer === b.transfer;
+  return a.strokes === b.strokes && a.material === b.material && a.solver === b.solver && a.transfer === b.transfer && a.extra === b.extra;
 }

@@ -1,13 +1,9 @@
 // Files in and out of the browser: downloads, models read from picked or dropped files (a glTF may
-// come with its .bin and textures picked alongside), models fetched from a URL, and the
-// environment export (lat-long HDR + lighting.json).
+// come with its .bin and textures picked alongside) and models fetched from a URL. The environment
+// export's files are made in specularExport.ts.
 
 import { parseMesh, MESH_EXTENSIONS } from '../core/mesh/parseMesh.ts';
 import { MeshError } from '../core/mesh/MeshError.ts';
-import { shToLatLong } from '../core/sh/latlong.ts';
-import { encodeRGBE } from '../core/formats/rgbe.ts';
-import { lightingFile } from '../core/formats/outputFiles.ts';
-import type { DesignLighting } from '../core/design/DesignLighting.ts';
 import type { LoadedModel } from './DesignState.ts';
 import type { StoredModel } from './autosave.ts';
 
@@ -73,12 +69,4 @@ export async function modelFromUrl(url: URL, ref: string): Promise<LoadedModel> 
     return resource;
   });
   return { ref, mesh, files };
-}
-
-/** environment.hdr (lat-long, CONVENTIONS.md layout) and lighting.json of the shown lighting. */
-export function exportEnvironment(lighting: DesignLighting): void {
-  const height = EXPORT_WIDTH / 2;
-  const radiance = shToLatLong(lighting.coefficients, lighting.bands, EXPORT_WIDTH);
-  download('environment.hdr', encodeRGBE(EXPORT_WIDTH, height, radiance) as Uint8Array<ArrayBuffer>, 'image/vnd.radiance');
-  download('lighting.json', JSON.stringify(lightingFile(lighting), null, 2) + '\n', 'application/json');
 }

@@ -9,6 +9,7 @@ export interface KeyActions {
   /** Esc: cancel a drag or a computation, else close the help, else deselect, else put the tool down. */
   escape(): void;
   diffuseBrush(): void;
+  specularBrush(): void;
   selectStroke(): void;
   rotateLighting(): void;
   /** Delete / Backspace: delete the selected stroke. */
@@ -42,6 +43,7 @@ export function bindKeys(actions: KeyActions): void {
     else if (e.key === 'Escape') actions.escape();
     else if (mod || e.altKey || typing) handled = false;
     else if (key === 'b') actions.diffuseBrush();
+    else if (key === 's') actions.specularBrush(); // Ctrl+S (save) is taken above
     else if (key === 'v') actions.selectStroke();
     else if (key === 'r') actions.rotateLighting();
     else if (e.key === 'Delete' || e.key === 'Backspace') actions.deleteSelected();

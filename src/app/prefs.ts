@@ -13,6 +13,8 @@ export interface Prefs {
   immediate: boolean;
   showStrokes: boolean;
   showPanorama: boolean;
+  /** The specular cube as a vertical cross in the panel. */
+  showCross: boolean;
   /** The last camera, and the session mesh it looked at. */
   camera?: { model: string; pose: CameraPose };
 }
@@ -34,6 +36,7 @@ export function readPrefs(defaults: Prefs): Prefs {
     immediate: take('immediate', isBool),
     showStrokes: take('showStrokes', isBool),
     showPanorama: take('showPanorama', isBool),
+    showCross: take('showCross', isBool),
     camera: camera && typeof camera.model === 'string' && isVec3(camera.pose?.position) && isVec3(camera.pose?.target) ? camera : undefined,
   };
 }

@@ -1,7 +1,9 @@
 // The paper's bottom-right sphere (Fig. 2): the current environment's radiance L(ω) = Σ cᵢ Yᵢ(ω)
 // shown at each point of a sphere in the direction of its normal, evaluated per fragment with the
 // generated SH basis (shBasis.glsl.ts), under the viewport's display transform. It is seen with the
-// main camera's orientation, so its lit side faces the way the light falls on the model.
+// main camera's orientation, so its lit side faces the way the light falls on the model. The
+// specular light is added in the same direction, L(ω) = Σ cᵢ Yᵢ(ω) + L_spec(R⁻¹ω) (the raw radiance
+// cube of SpecularCubeTexture.ts), so painted highlights show there as the lights they made.
 
 import { GLSL3, Mesh, PerspectiveCamera, Scene, ShaderMaterial, SphereGeometry, Vector3, type Camera, type WebGLRenderer } from 'three';
 import { MAX_SH_BANDS } from '../core/sh/basis.ts';
@@ -9,6 +11,8 @@ import { displayTransformGlsl } from './displayTransform.glsl.ts';
 import { shBasisGlsl } from './shBasis.glsl.ts';
 import { LIGHTING_UNIFORM_LENGTH } from './prtShading.glsl.ts';
 import { lightingUniformArray, setLightingUniform } from './PrtMaterial.ts';
+import { specularLightGlsl } from './specularShading.glsl.ts';
+import type { UniformMap } from './SpecularCubeTexture.ts';
 
 const vertexShader = /* glsl */ `
 out vec3 vDirection;
@@ -26,10 +30,12 @@ uniform int uCount;
 in vec3 vDirection;
 out vec4 fragColor;
 ${shBasisGlsl(MAX_SH_BANDS)}
+${specularLightGlsl}
 void main() {
   float Y[${LIGHTING_UNIFORM_LENGTH}];
-  shBasis(normalize(vDirection), Y);
-  vec3 radiance = vec3(0.0);
+  vec3 direction = normalize(vDirection);
+  shBasis(direction, Y);
+  vec3 radiance = specularLight(direction);
   for (int i = 0; i < uCount; i++) radiance += uLighting[i] * Y[i];
   fragColor = vec4(displayTransform(radiance), 1.0);
 }
@@ -56,7 +62,7 @@ export class CornerSphere {
   readonly material: ShaderMaterial;
   private readonly forward = new Vector3();
 
-  constructor() {
+  constructor(specularUniforms: UniformMap = {}) {
     this.material = new ShaderMaterial({
       glslVersion: GLSL3,
       vertexShader,
@@ -65,6 +71,7 @@ export class CornerSphere {
         uLighting: { value: lightingUniformArray() },
         uCount: { value: 0 },
         uExposureGain: { value: 1 },
+        ...specularUniforms,
       },
     });
     this.scene.add(new Mesh(new SphereGeometry(1, 64, 32), this.material));

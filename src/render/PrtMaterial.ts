@@ -1,9 +1,11 @@
-// The viewport's PRT material (prtShading.glsl.ts): transfer texture + lighting uniforms.
+// The viewport's PRT material (prtShading.glsl.ts): transfer texture + lighting uniforms, and the
+// specular light's shared uniforms (SpecularCubeTexture.ts), which it reads without copies.
 
 import { GLSL3, ShaderMaterial, Vector3, type DataTexture } from 'three';
 import type { Vec3 } from '../core/formats/Session.ts';
 import { LIGHTING_UNIFORM_LENGTH, prtFragmentShader, prtVertexShader } from './prtShading.glsl.ts';
 import { packTransfer, transferTexture } from './transferTexture.ts';
+import type { UniformMap } from './SpecularCubeTexture.ts';
 
 /** Writes bands²·3 coefficient-major RGB coefficients into a vec3 uniform array, zeroing the rest. */
 export function setLightingUniform(target: Vector3[], coefficients: ArrayLike<number>, bands: number): void {
@@ -21,7 +23,7 @@ export function lightingUniformArray(): Vector3[] {
 export class PrtMaterial extends ShaderMaterial {
   private texture: DataTexture | null = null;
 
-  constructor() {
+  constructor(specularUniforms: UniformMap) {
     super({
       glslVersion: GLSL3,
       vertexShader: prtVertexShader,
@@ -34,6 +36,7 @@ export class PrtMaterial extends ShaderMaterial {
         uAlbedo: { value: new Vector3(0.8, 0.8, 0.8) },
         uExposureGain: { value: 1 },
         uShowStrokes: { value: true },
+        ...specularUniforms,
       },
     });
   }

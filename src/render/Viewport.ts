@@ -2,6 +2,8 @@
 // the bottom-right corner, and the brush cursor; an orbit camera; rendering on demand.
 // Mouse (OrbitControls): right-drag or Alt+left-drag orbits, middle-drag or Shift+right-drag pans,
 // the wheel zooms; a left-drag without Alt belongs to the active tool (see DiffuseBrushTool).
+// The specular light (SpecularCubeTexture.ts) is shared by the model's material and the corner
+// sphere; a camera flight (CameraFlight.ts) takes the camera back to a specular stroke's view.
 
 import {
   Box3, BufferAttribute, BufferGeometry, Color, LinearSRGBColorSpace, MOUSE, Mesh, PerspectiveCamera, Scene, Sphere, Vector3, WebGLRenderer,
@@ -14,6 +16,11 @@ import { BrushCursor } from './BrushCursor.ts';
 import { StrokeOverlay } from './StrokeOverlay.ts';
 import { SurfacePicker } from './SurfacePicker.ts';
 import { FRAMING_DIRECTION, FRAMING_MARGIN } from './framing.ts';
+import { SpecularCubeTexture } from './SpecularCubeTexture.ts';
+import { CameraFlight } from './CameraFlight.ts';
+import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
+import type { Quaternion } from '../core/formats/Session.ts';
+import type { PaintingView } from '../app/paintingView.ts';
 
 /** Background, as the sRGB code values the page's CSS uses for the viewport (#2a2d33). */
 export const VIEWPORT_BACKGROUND_SRGB = [0x2a, 0x2d, 0x33] as const;
@@ -35,8 +42,10 @@ export class Viewport {
   readonly renderer: WebGLRenderer;
   readonly camera = new PerspectiveCamera(35, 1, 0.01, 100);
   readonly controls: OrbitControls;
-  readonly material = new PrtMaterial();
-  readonly corner = new CornerSphere();
+  readonly specular = new SpecularCubeTexture();
+  readonly material = new PrtMaterial(this.specular.uniforms);
+  readonly corner = new CornerSphere(this.specular.lightUniforms);
+  readonly flight: CameraFlight;
   readonly cursor = new BrushCursor();
   private readonly scene = new Scene();
   private model: { mesh: Mesh; view: ModelView } | null = null;
@@ -65,6 +74,7 @@ export class Viewport {
     // OrbitControls writes `cursor: auto` on the canvas when it connects; the stylesheet's cursors
     // (crosshair to paint, grab over a stroke or the corner sphere) need it gone.
     canvas.style.removeProperty('cursor');
+    this.flight = new CameraFlight(this.camera, this.controls);
 
     new ResizeObserver(() => this.resize()).observe(canvas);
     this.resize();
@@ -78,6 +88,7 @@ export class Viewport {
     }
     const geometry = new BufferGeometry();
     geometry.setAttribute('position', new BufferAttribute(mesh.positions, 3));
+    geometry.setAttribute('normal', new BufferAttribute(mesh.normals, 3)); // the specular shading's
     geometry.setIndex(new BufferAttribute(mesh.indices, 1));
     geometry.computeBoundingSphere();
     const vertexCount = mesh.positions.length / 3;
@@ -121,6 +132,33 @@ export class Viewport {
     this.controls.maxDistance = radius * 40;
     this.controls.update();
     this.requestRender();
+  }
+
+  /** The camera now, as the view a stroke started now is painted from. */
+  paintingView(): PaintingView {
+    return this.flight.current();
+  }
+
+  /** Flies the camera to `view` (CameraFlight); resolves true when there. */
+  flyTo(view: PaintingView): Promise<boolean> {
+    return this.flight.flyTo(view);
+  }
+
+  /** Shows a solved specular light (null: none); `preview` prefilters coarsely (live painting). */
+  setSpecular(lighting: SpecularLighting | null, options: { preview?: boolean } = {}): void {
+    this.specular.update(this.renderer, lighting, options);
+    this.requestRender();
+  }
+
+  /** Turns the shown specular light (the cube stays in the design frame; only its lookup turns). */
+  setSpecularRotation(rotation: Quaternion): void {
+    this.specular.setRotation(rotation);
+    this.requestRender();
+  }
+
+  /** Draws a frame now (the benchmark times it); normally frames come from requestRender. */
+  renderNow(): void {
+    this.render();
   }
 
   /** Normalised device coordinates of a client (CSS pixel) position. */

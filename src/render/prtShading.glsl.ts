@@ -5,9 +5,14 @@
 // "Show strokes", hatches painted vertices in their target colour; the selected stroke's region
 // gets a light cross-hatch and an outline along the 0.5 level of its interpolated mark, about
 // two pixels wide whatever the zoom (fwidth), shown even when strokes are not.
+// The specular part (specularShading.glsl.ts) is added per fragment on top of the per-vertex
+// diffuse radiance: total = diffuse + S(x, n, eye), with x and n interpolated from the vertices
+// (world = model coordinates: the model is drawn untransformed) and the eye the camera, so the
+// highlight moves over the surface as the camera moves while the diffuse shading stays.
 
 import { MAX_SH_BANDS, shCount } from '../core/sh/basis.ts';
 import { displayTransformGlsl } from './displayTransform.glsl.ts';
+import { specularRadianceGlsl } from './specularShading.glsl.ts';
 
 /** Length of the lighting uniform array: every coefficient the project supports. */
 export const LIGHTING_UNIFORM_LENGTH = shCount(MAX_SH_BANDS);
@@ -26,6 +31,8 @@ in float selectMark; // 1 where the selected stroke paints this vertex
 out vec3 vRadiance;
 out vec4 vMark;
 out float vSelect;
+out vec3 vPosition; // world
+out vec3 vNormal; // world, unnormalised
 void main() {
   vec3 sum = vec3(0.0);
   int first = gl_VertexID * uTexelsPerVertex;
@@ -38,7 +45,10 @@ void main() {
   vRadiance = uAlbedo * sum;
   vMark = paintMark;
   vSelect = selectMark;
-  gl_Position = projectionMatrix * modelViewMatrix * vec4(position, 1.0);
+  vec4 world = modelMatrix * vec4(position, 1.0);
+  vPosition = world.xyz;
+  vNormal = mat3(modelMatrix) * normal; // rigid placement only (the viewport never scales the model)
+  gl_Position = projectionMatrix * viewMatrix * world;
 }
 `;
 
@@ -50,10 +60,13 @@ uniform bool uShowStrokes;
 in vec3 vRadiance;
 in vec4 vMark;
 in float vSelect;
+in vec3 vPosition;
+in vec3 vNormal;
 out vec4 fragColor;
+${specularRadianceGlsl}
 const vec3 SELECTION = vec3(0.55, 0.95, 1.0); // display-encoded: a light cyan no stroke colour hides
 void main() {
-  vec3 color = displayTransform(vRadiance);
+  vec3 color = displayTransform(vRadiance + specularRadiance(vPosition, vNormal, cameraPosition));
   float selectWidth = fwidth(vSelect); // outside any branch: derivatives need uniform control flow
   if (uShowStrokes && vMark.a > 0.5) {
     float s = fract((gl_FragCoord.x + gl_FragCoord.y) / 9.0);

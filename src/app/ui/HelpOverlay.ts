@@ -4,11 +4,12 @@ import { shortcutText } from './dom.ts';
 
 export const SHORTCUTS: readonly [keys: string, what: string][] = [
   ['B', 'Diffuse brush'],
+  ['S', 'Specular brush: paint a highlight as seen from the current view'],
   ['V', 'Select stroke'],
   ['R', 'Rotate lighting'],
   ['[  ]', 'Smaller / larger brush'],
   ['Left-drag', 'Paint with the active brush'],
-  ['Click a stroke', 'Select it (Select stroke); Brush color and intensity then recolour it'],
+  ['Click a stroke', 'Select it (Select stroke); Brush color and intensity then recolour it; a specular stroke brings back the view it was painted from'],
   ['Drag a stroke', 'Slide it over the surface (Select stroke; a left-drag elsewhere orbits)'],
   ['Delete, Backspace', 'Delete the selected stroke'],
   ['Drag on the model', 'Turn the whole lighting so the grabbed highlight or shadow follows the cursor (Rotate lighting)'],

@@ -11,6 +11,7 @@ export function findControls() {
     viewportWrap: byId('viewport-wrap', HTMLDivElement),
     canvas: byId('viewport', HTMLCanvasElement),
     toolDiffuse: byId('tool-diffuse', HTMLButtonElement),
+    toolSpecular: byId('tool-specular', HTMLButtonElement),
     toolSelect: byId('tool-select', HTMLButtonElement),
     toolRotate: byId('tool-rotate', HTMLButtonElement),
     openModel: byId('open-model', HTMLButtonElement),

@@ -89,7 +89,8 @@ export class DiffuseDesign {
       return;
     }
     this.strokes[last] = stroke;
-    if (grewAlongPath(previous, stroke)) {
+    if (previous.kind !== 'diffuse' && stroke.kind !== 'diffuse') return; // no diffuse paint changed
+    if (stroke.kind === 'diffuse' && grewAlongPath(previous, stroke)) {
       this.claimIncrementally(last, stroke, previous.path!.length);
     } else {
       this.setStrokes(this.strokes);
