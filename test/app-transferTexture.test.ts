@@ -31,4 +31,13 @@ describe('transfer texture packing', () => {
   test('a length that does not match the vertex count is refused', () => {
     expect(() => packTransfer(new Float32Array(10), 3, 2)).toThrow(/transferTexture: 10 values for 2 vertices × 9/);
   });
+
+  test('rows widen to the GPU limit, and a transfer too big for it is refused by name', () => {
+    const vertices = 3000, bands = 8;
+    const transfer = new Float32Array(vertices * 64).map((_, k) => k);
+    const wide = packTransfer(transfer, bands, vertices, 8192);
+    expect(wide.width).toBe(8192);
+    expect(fetchCoefficient(wide, 2999, 63)).toBe(2999 * 64 + 63);
+    expect(() => packTransfer(transfer, bands, vertices, 64)).toThrow(/3000 vertices at 8 bands need a 64×750 texture, more than this GPU's 64×64/);
+  });
 });

@@ -337,7 +337,12 @@ export class DesignEngine {
     const transfer = new Float32Array(count * n);
     const { normals } = mesh;
     for (let v = 0; v < count; v++) unshadowedTransfer(bands, normals[3 * v], normals[3 * v + 1], normals[3 * v + 2], transfer, v * n);
-    this.viewport.material.setTransfer(transfer, bands, count);
+    try {
+      this.viewport.material.setTransfer(transfer, bands, count);
+    } catch (error) {
+      this.status.error((error as Error).message); // too big for this GPU: the real transfer will say so too
+      return;
+    }
     this.lighting = rotated(this.frameLighting, rotation);
     this.showLighting();
   }

@@ -4,7 +4,7 @@
 import { GLSL3, ShaderMaterial, Vector3, type DataTexture } from 'three';
 import type { Vec3 } from '../core/formats/Session.ts';
 import { LIGHTING_UNIFORM_LENGTH, prtFragmentShader, prtVertexShader } from './prtShading.glsl.ts';
-import { packTransfer, transferTexture } from './transferTexture.ts';
+import { packTransfer, transferTexture, TRANSFER_TEXTURE_WIDTH } from './transferTexture.ts';
 import type { UniformMap } from './SpecularCubeTexture.ts';
 
 /** Writes bands²·3 coefficient-major RGB coefficients into a vec3 uniform array, zeroing the rest. */
@@ -41,9 +41,12 @@ export class PrtMaterial extends ShaderMaterial {
     });
   }
 
-  /** Uploads V·bands² transfer values (vertex-major). */
+  /** The GPU's MAX_TEXTURE_SIZE; the viewport sets it once its renderer exists. */
+  maxTextureSize = TRANSFER_TEXTURE_WIDTH;
+
+  /** Uploads V·bands² transfer values (vertex-major); throws when the GPU cannot hold them. */
   setTransfer(transfer: Float32Array, bands: number, vertexCount: number): void {
-    const packed = packTransfer(transfer, bands, vertexCount);
+    const packed = packTransfer(transfer, bands, vertexCount, this.maxTextureSize);
     this.texture?.dispose();
     this.texture = transferTexture(packed);
     this.uniforms.uTransfer.value = this.texture;

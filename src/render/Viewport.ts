@@ -58,6 +58,7 @@ export class Viewport {
   constructor(readonly canvas: HTMLCanvasElement) {
     // preserveDrawingBuffer: the canvas can be read back (screenshots, pixel checks) at any time.
     this.renderer = new WebGLRenderer({ canvas, antialias: true, preserveDrawingBuffer: true });
+    this.material.maxTextureSize = this.renderer.capabilities.maxTextureSize;
     // The shaders write display-encoded values themselves (displayTransform.glsl.ts).
     this.renderer.outputColorSpace = LinearSRGBColorSpace;
     const [r, g, b] = VIEWPORT_BACKGROUND_SRGB;

@@ -5,7 +5,7 @@
 
 import { DataTexture, FloatType, NearestFilter, RGBAFormat } from 'three';
 
-/** 2048 is the smallest MAX_TEXTURE_SIZE WebGL2 guarantees. */
+/** 2048 is the smallest MAX_TEXTURE_SIZE WebGL2 guarantees; a GPU that allows more gets wider rows. */
 export const TRANSFER_TEXTURE_WIDTH = 2048;
 
 export interface PackedTransfer {
@@ -15,13 +15,20 @@ export interface PackedTransfer {
   texelsPerVertex: number;
 }
 
-export function packTransfer(transfer: Float32Array, bands: number, vertexCount: number): PackedTransfer {
+/**
+ * Rows are as wide as the GPU allows (`maxTextureSize`), so that 8 bands fit 4M vertices on an
+ * 8192² GPU rather than 1M at 2048; past that the error says so instead of drawing black.
+ */
+export function packTransfer(transfer: Float32Array, bands: number, vertexCount: number, maxTextureSize = TRANSFER_TEXTURE_WIDTH): PackedTransfer {
   const n = bands * bands;
   if (transfer.length !== vertexCount * n) throw new Error(`transferTexture: ${transfer.length} values for ${vertexCount} vertices × ${n}`);
   const texelsPerVertex = Math.ceil(n / 4);
   const texels = Math.max(1, vertexCount * texelsPerVertex);
-  const width = Math.min(TRANSFER_TEXTURE_WIDTH, texels);
+  const width = Math.min(maxTextureSize, texels);
   const height = Math.ceil(texels / width);
+  if (height > maxTextureSize) {
+    throw new Error(`transferTexture: ${vertexCount} vertices at ${bands} bands need a ${width}×${height} texture, more than this GPU's ${maxTextureSize}×${maxTextureSize}; use fewer bands`);
+  }
   const data = new Float32Array(width * height * 4);
   const stride = 4 * texelsPerVertex;
   if (stride === n) data.set(transfer);
