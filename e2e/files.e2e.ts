@@ -4,15 +4,15 @@
 import { readFileSync } from 'node:fs';
 import { dirname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Download, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
 import { targetRadianceFromPick } from '../src/app/colorPick.ts';
 import {
-  channelDistance, cornerSquare, drag, frames, launch, line, modelBox, newContext, openApp, pickColor, pixelsAt, screenshot,
-  solveCount, statusText, viewportGrid, waitForSolves, watchErrors,
+  channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
+  statusText, viewportGrid, waitForSolves, withApp,
 } from './harness.ts';
 
 const sharedData = resolve(dirname(fileURLToPath(import.meta.url)), '../../shared/data');
@@ -21,18 +21,7 @@ let browser: Browser;
 let context: BrowserContext;
 let page: Page;
 let errors: string[];
-
-beforeAll(async () => {
-  browser = await launch();
-  context = await newContext(browser);
-  page = await context.newPage();
-  errors = watchErrors(page);
-  await openApp(page);
-});
-
-afterAll(async () => {
-  await browser?.close();
-});
+withApp((app) => ({ browser, context, page, errors } = app));
 
 async function chooseFile(button: string, file: { name: string; mimeType: string; buffer: Buffer }): Promise<void> {
   const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.getByRole('button', { name: button, exact: true }).click()]);

@@ -1,6 +1,6 @@
 // Journey 1 (paper Fig. 3): the bunny under soft white light; paint orange on its back and the
 // painted place shows orange; paint blue below; Undo takes the blue back.
-import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { describe, expect, test } from 'vitest';
 import { readFileSync } from 'node:fs';
 import type { Browser, BrowserContext, Download, Page } from 'playwright-core';
 import { evalSHSum } from '../src/core/sh/basis.ts';
@@ -8,26 +8,15 @@ import { shToLatLong } from '../src/core/sh/latlong.ts';
 import { displayColor } from '../src/app/colorPick.ts';
 import { FRAMING_DIRECTION } from '../src/render/framing.ts';
 import {
-  BACKGROUND, channelDistance, cornerSquare, drag, frames, launch, line, modelBox, newContext, openApp, pickColor, pixelsAt,
-  screenshot, solveCount, statusText, viewportGrid, waitForSolves, watchErrors, type RGB,
+  BACKGROUND, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot,
+  solveCount, statusText, viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
 let browser: Browser;
 let context: BrowserContext;
 let page: Page;
 let errors: string[];
-
-beforeAll(async () => {
-  browser = await launch();
-  context = await newContext(browser);
-  page = await context.newPage();
-  errors = watchErrors(page);
-  await openApp(page);
-});
-
-afterAll(async () => {
-  await browser?.close();
-});
+withApp((app) => ({ browser, context, page, errors } = app));
 
 const brightness = (c: RGB) => Math.max(...c);
 

@@ -4,7 +4,7 @@ import { mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
-import { inject } from 'vitest';
+import { afterAll, beforeAll, inject } from 'vitest';
 
 export const SCREENSHOTS = join(dirname(fileURLToPath(import.meta.url)), 'screenshots');
 mkdirSync(SCREENSHOTS, { recursive: true });
@@ -142,4 +142,30 @@ export async function screenshot(page: Page, name: string): Promise<void> {
 
 export async function statusText(page: Page): Promise<string> {
   return (await page.getByRole('status').textContent()) ?? '';
+}
+
+export interface AppPage {
+  browser: Browser;
+  context: BrowserContext;
+  page: Page;
+  errors: string[];
+}
+
+/**
+ * One Chromium per test file, opened on the app before the file's tests and closed after them;
+ * `use` receives the page (and the errors it logs) once it is open.
+ */
+export function withApp(use: (app: AppPage) => void, query?: string): void {
+  let browser: Browser | undefined;
+  beforeAll(async () => {
+    browser = await launch();
+    const context = await newContext(browser);
+    const page = await context.newPage();
+    const errors = watchErrors(page);
+    await openApp(page, query);
+    use({ browser, context, page, errors });
+  });
+  afterAll(async () => {
+    await browser?.close();
+  });
 }

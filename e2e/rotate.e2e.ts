@@ -5,31 +5,20 @@
 // the picture and the identity rotation back. Then the corner sphere as a trackball, Reset
 // rotation, and the Yaw / Pitch / Roll fields.
 import { readFileSync } from 'node:fs';
-import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Quaternion } from '../src/core/formats/Session.ts';
 import {
-  channelDistance, cornerSquare, drag, frames, launch, line, modelBox, newContext, openApp, pickColor, pixelsAt, screenshot,
-  solveCount, statusText, viewportGrid, waitForSolves, watchErrors, type RGB,
+  channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
+  statusText, viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
 let browser: Browser;
 let context: BrowserContext;
 let page: Page;
 let errors: string[];
-
-beforeAll(async () => {
-  browser = await launch();
-  context = await newContext(browser);
-  page = await context.newPage();
-  errors = watchErrors(page);
-  await openApp(page);
-});
-
-afterAll(async () => {
-  await browser?.close();
-});
+withApp((app) => ({ browser, context, page, errors } = app));
 
 /** The session file Save session downloads, as its text. */
 async function savedText(): Promise<string> {

@@ -4,10 +4,10 @@
 import { readFileSync } from 'node:fs';
 import { dirname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
-import { baseUrl, cornerSquare, frames, launch, newContext, openApp, pixelsAt, screenshot, solveCount, statusText, waitForSolves, watchErrors } from './harness.ts';
+import { baseUrl, cornerSquare, frames, newContext, openApp, pixelsAt, screenshot, solveCount, statusText, waitForSolves, watchErrors, withApp } from './harness.ts';
 
 const torusObj = readFileSync(resolve(dirname(fileURLToPath(import.meta.url)), '../../shared/data/meshes/torus.obj'));
 
@@ -15,18 +15,7 @@ let browser: Browser;
 let context: BrowserContext;
 let page: Page;
 let errors: string[];
-
-beforeAll(async () => {
-  browser = await launch();
-  context = await newContext(browser);
-  page = await context.newPage();
-  errors = watchErrors(page);
-  await openApp(page);
-});
-
-afterAll(async () => {
-  await browser?.close();
-});
+withApp((app) => ({ browser, context, page, errors } = app));
 
 /** A session painting the given vertices warm orange (vertices form, as the contract allows). */
 function session(mesh: string, vertices: number[], extra: object = {}): string {

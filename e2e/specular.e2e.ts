@@ -5,7 +5,7 @@
 // paints exactly too; the cube map shows as a vertical cross and in the corner sphere; the export
 // writes environment.hdr = diffuse + specular, and the cross and faces as HDR and EXR.
 import { readFileSync } from 'node:fs';
-import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Download, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Stroke } from '../src/core/formats/Session.ts';
@@ -18,26 +18,15 @@ import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { vertexMirror } from '../src/core/specular/specularShading.ts';
 import { linearToSrgb, srgbToLinear } from '../src/app/colorPick.ts';
 import {
-  cornerSquare, drag, frames, launch, line, modelBox, newContext, openApp, pickColor, pixelsAt, screenshot, solveCount,
-  viewportGrid, waitForSolves, watchErrors, type RGB,
+  cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, viewportGrid,
+  waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
 let browser: Browser;
 let context: BrowserContext;
 let page: Page;
 let errors: string[];
-
-beforeAll(async () => {
-  browser = await launch();
-  context = await newContext(browser);
-  page = await context.newPage();
-  errors = watchErrors(page);
-  await openApp(page);
-});
-
-afterAll(async () => {
-  await browser?.close();
-});
+withApp((app) => ({ browser, context, page, errors } = app));
 
 interface CameraState { position: number[]; target: number[]; up: number[]; fov: number; flying: boolean }
 const camera = () => page.evaluate(() => (window as unknown as { __illumbrush: { camera(): CameraState } }).__illumbrush.camera());

@@ -3,7 +3,7 @@
 // step when it settles), drag it over the surface, undo everything back to the start (the saved
 // session byte for byte), and edit strokes in the list (rename, hide, reorder, delete).
 import { readFileSync } from 'node:fs';
-import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Stroke } from '../src/core/formats/Session.ts';
@@ -11,26 +11,15 @@ import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
 import { surfacePointPosition } from '../src/core/strokes/surfacePoint.ts';
 import { targetRadianceFromPick } from '../src/app/colorPick.ts';
 import {
-  cornerSquare, drag, frames, launch, line, modelBox, newContext, openApp, pickColor, pixelsAt, screenshot, solveCount,
-  statusText, viewportGrid, waitForSolves, watchErrors, type RGB,
+  cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText,
+  viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
 let browser: Browser;
 let context: BrowserContext;
 let page: Page;
 let errors: string[];
-
-beforeAll(async () => {
-  browser = await launch();
-  context = await newContext(browser);
-  page = await context.newPage();
-  errors = watchErrors(page);
-  await openApp(page);
-});
-
-afterAll(async () => {
-  await browser?.close();
-});
+withApp((app) => ({ browser, context, page, errors } = app));
 
 /** The session file Save session downloads, as its bytes (text). */
 async function savedText(): Promise<string> {
