@@ -2,7 +2,7 @@
 // viewport picks it (three-mesh-bvh runs without WebGL), the corner sphere's trackball coordinates,
 // and the Yaw / Pitch / Roll fields.
 import { describe, expect, test } from 'vitest';
-import { Box3, BufferAttribute, BufferGeometry, PerspectiveCamera, Ray, Sphere, Vector3 } from 'three';
+import { Box3, BufferAttribute, BufferGeometry, PerspectiveCamera, Quaternion as ThreeQuaternion, Ray, Sphere, Vector3 } from 'three';
 import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
 import type { Quaternion, Vec3 } from '../src/core/formats/Session.ts';
 import { diffuseRadiance } from '../src/core/design/shading.ts';
@@ -15,6 +15,10 @@ import { SurfacePicker } from '../src/render/SurfacePicker.ts';
 import { CornerSphere } from '../src/render/CornerSphere.ts';
 import { FRAMING_DIRECTION, FRAMING_MARGIN } from '../src/render/framing.ts';
 import { RotationDrag, surfaceTransferRow, type RotationSource } from '../src/app/tools/RotationDrag.ts';
+import { createCubeMap, cubeTexelDirections } from '../src/core/specular/CubeMap.ts';
+import { specularSources, prefilteredRadiance } from '../src/core/specular/specularSources.ts';
+import { lobeKernel } from '../src/core/specular/specularLobe.ts';
+import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
 import { anglesInDegrees, canonicalRotation, formatDegrees, withAngle } from '../src/app/rotationFields.ts';
 
 function rng(seed: number): () => number {
@@ -132,6 +136,79 @@ describe('Rotate lighting on the bunny', () => {
     expect(far).not.toBeNull();
     console.log(`rotate drag: elsewhere ${drawnRadiance(far.point.face, far.point.bary, [0, 0, 0, 1]).map((c) => c.toFixed(3))} → ${drawnRadiance(far.point.face, far.point.bary, drag.rotation).map((c) => c.toFixed(3))}`);
     expect(relative(drawnRadiance(far.point.face, far.point.bary, drag.rotation), drawnRadiance(far.point.face, far.point.bary, [0, 0, 0, 1]))).toBeGreaterThan(0.02);
+  });
+
+  test('with a specular light, a drag keeps diffuse + specular: the grabbed highlight follows the cursor', () => {
+    // The viewport's per-fragment specular, written independently with three.js vectors.
+    const material: SpecularMaterial = { model: 'phong', shininess: 60, specular: [0.5, 0.5, 0.5] };
+    const eye = camera.position.clone();
+    const drawnSpecular = (face: number, bary: Vec3, q: Quaternion, light: { sources: ReturnType<typeof specularSources> }): Vec3 => {
+      const x = new Vector3(), nrm = new Vector3();
+      for (let k = 0; k < 3; k++) {
+        const v = mesh.indices[3 * face + k];
+        x.add(new Vector3().fromArray(mesh.positions, 3 * v).multiplyScalar(bary[k]));
+        nrm.add(new Vector3().fromArray(mesh.normals, 3 * v).multiplyScalar(bary[k]));
+      }
+      nrm.normalize();
+      const view = eye.clone().sub(x).normalize();
+      const mu = nrm.dot(view);
+      if (mu <= 0) return [0, 0, 0];
+      const r = view.clone().negate().reflect(nrm); // reflect(−v, n) = 2μn − v
+      const rd = r.applyQuaternion(new ThreeQuaternion(q[0], q[1], q[2], q[3]).invert());
+      const p = [0, 0, 0];
+      prefilteredRadiance(light.sources, lobeKernel(material), rd.x, rd.y, rd.z, p);
+      return [material.specular[0] * p[0], material.specular[1] * p[1], material.specular[2] * p[2]]; // Phong: g ≡ 1
+    };
+    const px = 2 / 726;
+    const start = [0.02, 0.05];
+    const at = (k: number): [number, number] => [start[0] + (60 * k * px) / (15 * camera.aspect), start[1] - (20 * k * px) / 15];
+    const press = picker.pick(camera, ...at(0))!;
+    expect(press).not.toBeNull();
+    // A bright white light right along the press point's mirror direction: the press grabs a highlight.
+    const cube = createCubeMap(32);
+    const x = new Vector3(), nrm = new Vector3();
+    for (let k = 0; k < 3; k++) {
+      const v = mesh.indices[3 * press.point.face + k];
+      x.add(new Vector3().fromArray(mesh.positions, 3 * v).multiplyScalar(press.point.bary[k]));
+      nrm.add(new Vector3().fromArray(mesh.normals, 3 * v).multiplyScalar(press.point.bary[k]));
+    }
+    const mirror = eye.clone().sub(x).normalize().negate().reflect(nrm.normalize());
+    const dirs = cubeTexelDirections(32);
+    for (let t = 0; t < 6 * 32 * 32; t++) {
+      if (dirs[3 * t] * mirror.x + dirs[3 * t + 1] * mirror.y + dirs[3 * t + 2] * mirror.z < Math.cos((10 * Math.PI) / 180)) continue;
+      cube.data.set([5, 5, 5], 3 * t);
+    }
+    const light = { sources: specularSources(cube, material), material };
+    const withSpecular: RotationSource = { ...source, specular: light, eye: eye.toArray() };
+    expect(() => new RotationDrag({ ...source, specular: light }, press.point, [0, 0, 0, 1])).toThrow(/camera position/);
+    const drag = new RotationDrag(withSpecular, press.point, [0, 0, 0, 1]);
+    const diffuseOnly = new RotationDrag(source, press.point, [0, 0, 0, 1]);
+    const grabbedSpecular = drawnSpecular(press.point.face, press.point.bary, [0, 0, 0, 1], light);
+    const grabbedDiffuse = drawnRadiance(press.point.face, press.point.bary, [0, 0, 0, 1]);
+    const grabbed = grabbedDiffuse.map((d, c) => d + grabbedSpecular[c]);
+    expect(relative(drag.target, grabbed)).toBeLessThan(1e-5);
+    expect(Math.hypot(...grabbedSpecular)).toBeGreaterThan(0.3 * Math.hypot(...grabbedDiffuse)); // a real highlight
+    let last = press;
+    let moves = 0;
+    for (let k = 1; k <= 15; k++) {
+      const hit = picker.pick(camera, ...at(k));
+      if (!hit) continue;
+      drag.moveTo(hit.point);
+      diffuseOnly.moveTo(hit.point);
+      last = hit;
+      moves++;
+    }
+    const { face, bary } = last.point;
+    const total = (q: Quaternion) => drawnRadiance(face, bary, q).map((d, c) => d + drawnSpecular(face, bary, q, light)[c]);
+    const kept = relative(total(drag.rotation), grabbed);
+    const keptByDiffuseOnly = relative(total(diffuseOnly.rotation), grabbed);
+    const unmoved = relative(total([0, 0, 0, 1]), grabbed);
+    console.log(`rotate drag with specular: ${moves} moves, grabbed ${grabbed.map((c) => c.toFixed(3))} (specular ${grabbedSpecular.map((c) => c.toFixed(3))}); at the end diffuse+specular is ${(100 * kept).toFixed(3)}% off (diffuse-only drag: ${(100 * keptByDiffuseOnly).toFixed(1)}%, not turning: ${(100 * unmoved).toFixed(1)}%)`);
+    expect(moves).toBeGreaterThanOrEqual(12);
+    expect(unmoved).toBeGreaterThan(0.1); // the cursor left the highlight
+    expect(kept).toBeLessThan(0.02); // 1.2 %: the solver's damped steps, not the model (radianceAt agrees with the oracle)
+    expect(relative(drag.radianceAt(last.point), total(drag.rotation))).toBeLessThan(1e-4);
+    expect(keptByDiffuseOnly).toBeGreaterThan(0.05); // keeping the diffuse part alone loses the highlight
   });
 
   test('lighting with more bands than the transfer turns as the viewport draws it (first bands only)', () => {

@@ -294,7 +294,11 @@ export class DesignEngine {
   rotationSource(): RotationSource | null {
     const { design, state } = this;
     if (!design || !state) return null;
-    return { mesh: state.model.mesh, transfer: design.transfer, transferBands: design.transferBands, albedo: state.session.material.albedo, lighting: this.frameLighting };
+    return {
+      mesh: state.model.mesh, transfer: design.transfer, transferBands: design.transferBands, albedo: state.session.material.albedo, lighting: this.frameLighting,
+      // The grabbed colour includes the highlight seen from here, so a grabbed highlight follows the cursor too.
+      specular: this.specularLighting, eye: this.viewport.camera.position.toArray(),
+    };
   }
 
   /** Pushes the current lighting and painted marks to the viewport. */

@@ -8,14 +8,18 @@
 // barycentric weights (prtShading.glsl.ts), and the radiance is linear in the transfer, so the
 // radiance drawn at a point inside a triangle is exactly that of the barycentric blend of its three
 // vertices' transfer rows: one row, which is what the solver constrains.
+// Diffuse and specular light turn together, so when the design has a specular light the radiance
+// grabbed and kept is diffuse + specular as seen from the camera at the press (specularAtPoint.ts,
+// the viewport's per-fragment formula); without one it is the diffuse radiance alone.
 
 import type { Quaternion, SurfacePoint, Vec3 } from '../../core/formats/Session.ts';
 import type { DesignLighting } from '../../core/design/DesignLighting.ts';
 import type { TriangleMesh } from '../../core/mesh/TriangleMesh.ts';
 import {
-  radianceUnderRotation, rotateToKeepRadiance, type KeepRadianceLighting, type KeepRadianceResult,
+  radianceUnderRotation, rotateToKeepRadiance, type KeepRadianceLighting, type KeepRadianceResult, type SpecularRadiance,
 } from '../../core/rotation/rotateToKeepRadiance.ts';
 import { canonicalRotation } from '../rotationFields.ts';
+import { specularAtPoint, type SpecularShadingLight } from '../specularAtPoint.ts';
 
 /** What a drag reads: the model, its transfer, the material and the lighting before rotation. */
 export interface RotationSource {
@@ -26,6 +30,10 @@ export interface RotationSource {
   albedo: Vec3;
   /** The design-frame lighting C (DiffuseDesign.solve with the identity rotation). */
   lighting: DesignLighting;
+  /** The solved specular light (a SpecularLighting; its sources are in the design frame), if any. */
+  specular?: SpecularShadingLight | null;
+  /** The camera position (model coordinates) the drag is seen from; needed with `specular`. */
+  eye?: ArrayLike<number> | null;
 }
 
 /** The transfer of a surface point: its triangle's three vertex rows blended by the barycentrics. */
@@ -62,6 +70,7 @@ export class RotationDrag {
     const bands = Math.min(source.lighting.bands, source.transferBands);
     this.lighting = { bands, coefficients: source.lighting.coefficients.subarray(0, 3 * bands * bands) };
     this.row = new Float64Array(this.stride);
+    if (source.specular && !(source.eye && source.eye.length === 3)) throw new RangeError('rotate lighting: a specular light needs the camera position (eye) it is seen from');
     this.start = canonicalRotation(rotation);
     this.rotation = this.start;
     this.target = this.radianceAt(press, this.start);
@@ -70,14 +79,22 @@ export class RotationDrag {
   /** The radiance drawn at `point` under `rotation` (default: the current one). */
   radianceAt(point: SurfacePoint, rotation: Quaternion = this.rotation): Vec3 {
     const transferRow = surfaceTransferRow(this.source.mesh, this.source.transfer, this.stride, point, this.row);
-    return radianceUnderRotation({ transferRow, albedo: this.source.albedo }, this.lighting, rotation);
+    return radianceUnderRotation({ transferRow, albedo: this.source.albedo }, this.lighting, rotation, this.specularAt(point));
   }
 
   /** The cursor is over `point`: turns the lighting from where it is so that point shows I₀. */
   moveTo(point: SurfacePoint): Quaternion {
     const transferRow = surfaceTransferRow(this.source.mesh, this.source.transfer, this.stride, point, this.row);
-    this.last = rotateToKeepRadiance({ rotation: this.rotation, target: this.target, point: { transferRow, albedo: this.source.albedo }, lighting: this.lighting });
+    const specular = this.specularAt(point);
+    this.last = rotateToKeepRadiance({ rotation: this.rotation, target: this.target, point: { transferRow, albedo: this.source.albedo }, lighting: this.lighting, ...(specular ? { specular } : {}) });
     this.rotation = canonicalRotation(this.last.rotation);
     return this.rotation;
+  }
+
+  /** The specular term at `point` as a function of the rotation, or undefined where there is none. */
+  private specularAt(point: SurfacePoint): SpecularRadiance | undefined {
+    const { specular, eye, mesh } = this.source;
+    if (!specular || !eye) return undefined;
+    return specularAtPoint(mesh, point, eye, specular) ?? undefined;
   }
 }
