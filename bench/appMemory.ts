@@ -363,13 +363,16 @@ function reportCase(log: (line: string) => void, mesh: MeshFile, bands: number, 
   const n = bands * bands;
   const transferBytes = mesh.vertices * n * 4;
   const texelsPerVertex = Math.ceil(n / 4);
-  const textureRows = Math.ceil((mesh.vertices * texelsPerVertex) / 2048); // transferTexture.ts: rows of 2048 RGBA32F texels
-  const textureBytes = textureRows * 2048 * 16;
+  // transferTexture.ts: rows as wide as the GPU's MAX_TEXTURE_SIZE (2048 when unknown).
+  const texels = mesh.vertices * texelsPerVertex;
+  const textureWidth = Math.min(r.maxTextureSize ?? 2048, texels);
+  const textureRows = Math.ceil(texels / textureWidth);
+  const textureBytes = textureRows * textureWidth * 16;
   const head = `app memory, ${count(mesh.vertices)} vertices / ${count(mesh.triangles)} triangles (bunny ×${mesh.levels} midpoint subdivisions, ${mib(mesh.bytes)} PLY), ${bands} bands (${n} coefficients), ${SAMPLES} samples`;
   const when = Number.isFinite(r.readySeconds) ? ` ${fmt(r.readySeconds)} s after the file was set` : '';
   const verdict = r.ok ? `ready${when}` : r.outcome.startsWith('opened') ? `${r.outcome.replace(/^opened/, `OPENED${when}`)}` : `NOT READY — ${r.outcome}`;
   log(`${head}: ${verdict}${r.appStatus ? `; status bar: "${r.appStatus}"` : ''}`);
-  log(`  transfer V·${n}·4 B = ${mib(transferBytes)}; GPU copy (RGBA32F, ${texelsPerVertex} texels/vertex, 2048 × ${count(textureRows)} texels) ${mib(textureBytes)}` +
+  log(`  transfer V·${n}·4 B = ${mib(transferBytes)}; GPU copy (RGBA32F, ${texelsPerVertex} texels/vertex, ${count(textureWidth)} × ${count(textureRows)} texels) ${mib(textureBytes)}` +
     (r.maxTextureSize ? `; MAX_TEXTURE_SIZE ${r.maxTextureSize}${textureRows > r.maxTextureSize ? ' → the texture is TOO TALL for this GPU' : ''}` : ''));
   if (r.heapAtReady || r.perfMemory) {
     const h = r.heapAtReady, g = r.heapAfterGc, p = r.perfMemory;
