@@ -19,6 +19,8 @@ import { dragStroke, grabbedPoint, layoutStroke, strokeShapeOf } from '../src/co
 import { walkSurface } from '../src/core/surface/surfaceWalk.ts';
 import { pointPosition } from '../src/core/surface/FaceFrame.ts';
 import { screenDirectionOfTangent, tangentFromScreenDirection } from '../src/core/surface/screenDirection.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
+import { median, percentile } from './stats.ts';
 
 const BUNNY = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
 const POINTS = 200;
@@ -26,26 +28,6 @@ const SPACING = 0.0008; // model units between stroke points: 1/200 of the 0.16-
 const RADIUS = 0.004;
 const MOVES = 100;
 const STEP = 0.0005; // cursor travel per mouse move over the surface
-
-function median(xs: number[]): number {
-  const s = [...xs].sort((a, b) => a - b);
-  return s[Math.floor(s.length / 2)];
-}
-function percentile(xs: number[], p: number): number {
-  const s = [...xs].sort((a, b) => a - b);
-  return s[Math.min(s.length - 1, Math.floor(p * s.length))];
-}
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 function unshadowed(mesh: TriangleMesh, bands: number): Float32Array {
   const n = bands * bands, count = mesh.positions.length / 3;

@@ -16,27 +16,8 @@ import { applySHRotation, shRotationMatrixByQuadrature } from '../src/core/sh/ro
 import { evalSH, shCount } from '../src/core/sh/basis.ts';
 import { cosineLobeBandFactors, unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
 import { icosphere } from '../src/core/mesh/primitives.ts';
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-
-function median(values: number[]): number {
-  const s = [...values].sort((a, b) => a - b);
-  return s[Math.floor(s.length / 2)];
-}
-
-function percentile(values: number[], p: number): number {
-  const s = [...values].sort((a, b) => a - b);
-  return s[Math.min(s.length - 1, Math.floor(p * s.length))];
-}
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
+import { median, percentile } from './stats.ts';
 
 function randomQuaternion(random: () => number): Quaternion {
   const q = [random() - 0.5, random() - 0.5, random() - 0.5, random() - 0.5];

@@ -17,6 +17,8 @@ import { constraintMatrix } from '../src/core/solve/constraintDirections.ts';
 import { numericalRank } from '../src/core/solve/adaptiveBands.ts';
 import { evalSH, shCount } from '../src/core/sh/basis.ts';
 import { sphereQuadrature } from '../src/core/sh/quadrature.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
+import { median, percentile } from './stats.ts';
 
 const STRIDE = 64; // transfer at 8 bands
 
@@ -24,17 +26,6 @@ type QuadprogResult = { solution: number[]; message: string };
 const { solveQP: quadprogSolveQP } = createRequire(import.meta.url)('quadprog') as {
   solveQP: (D: number[][], d: number[], A: number[][], b: number[]) => QuadprogResult;
 };
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 interface Scene { transfer: Float32Array; colours: Float32Array; count: number }
 
@@ -73,15 +64,6 @@ function makeScene(count: number, seed: number): Scene {
     colours.set(inOrange ? [1, 0.6, 0.2] : inBlue ? [0.1, 0.2, 0.9] : [0.05, 0.05, 0.05], 3 * v);
   }
   return { transfer, colours, count };
-}
-
-function median(values: number[]): number {
-  const s = [...values].sort((a, b) => a - b);
-  return s[Math.floor(s.length / 2)];
-}
-function percentile(values: number[], p: number): number {
-  const s = [...values].sort((a, b) => a - b);
-  return s[Math.min(s.length - 1, Math.floor(p * s.length))];
 }
 
 /** quadprog on exactly the problem LightingSolver solves (same scaling and ridge), 3 channels. */

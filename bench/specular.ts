@@ -14,13 +14,9 @@ import type { Stroke, SurfacePoint, Vec3 } from '../src/core/formats/Session.ts'
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
 import { specularRadianceFromSources } from '../src/core/specular/specularShading.ts';
+import { median } from './stats.ts';
 
 const bunnyPath = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
-
-function median(values: number[]): number {
-  const s = [...values].sort((a, b) => a - b);
-  return s[Math.floor(s.length / 2)];
-}
 
 /**
  * A horizontal path across the front of the mesh as seen from `eye`: at each step the

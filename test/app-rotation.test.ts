@@ -20,17 +20,7 @@ import { specularSources, prefilteredRadiance } from '../src/core/specular/specu
 import { lobeKernel } from '../src/core/specular/specularLobe.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
 import { anglesInDegrees, canonicalRotation, formatDegrees, withAngle } from '../src/app/rotationFields.ts';
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 const BANDS = 3;
 const mesh = builtinMesh('bunny');

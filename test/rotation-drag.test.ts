@@ -17,19 +17,9 @@ import {
 } from '../src/core/rotation/quaternion.ts';
 import { createCubeMap, cubeTexelDirections } from '../src/core/specular/CubeMap.ts';
 import { sampleCube } from '../src/core/specular/cubeSampling.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 const BUNNY = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 type V3 = [number, number, number];
 const unit = (v: number[]): V3 => { const l = Math.hypot(v[0], v[1], v[2]); return [v[0] / l, v[1] / l, v[2] / l]; };

@@ -7,17 +7,7 @@ import {
   rotationVectorFromQuaternion, yawPitchRollFromQuaternion, type Quaternion,
 } from '../src/core/rotation/quaternion.ts';
 import { quaternionFromUnitVectors, trackballPoint, trackballRotation } from '../src/core/rotation/trackball.ts';
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 const three = (q: ArrayLike<number>) => new ThreeQuaternion(q[0], q[1], q[2], q[3]);
 const tuple = (q: ThreeQuaternion): Quaternion => [q.x, q.y, q.z, q.w];

@@ -5,17 +5,7 @@ import { applySHRotation, shRotationMatrixByQuadrature, type QuaternionXYZW } fr
 import { evalSH, evalSHSum, shCount } from '../src/core/sh/basis.ts';
 import { cosineLobeBandFactors } from '../src/core/sh/cosineLobe.ts';
 import { fibonacciDirections } from '../src/core/solve/constraintDirections.ts';
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 function randomQuaternion(random: () => number): QuaternionXYZW {
   const q = new Quaternion(random() - 0.5, random() - 0.5, random() - 0.5, random() - 0.5).normalize();

@@ -7,17 +7,7 @@ import { solveLighting } from '../src/core/solve/LightingSolver.ts';
 import { icosphere } from '../src/core/mesh/primitives.ts';
 import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
 import { evalSH } from '../src/core/sh/basis.ts';
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 /** Q diag(λ) Qᵀ with Q a product of random plane rotations (so the eigenvalues are exactly λ). */
 function withEigenvalues(lambda: number[], seed: number): Float64Array {

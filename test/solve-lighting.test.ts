@@ -7,19 +7,9 @@ import { icosphere } from '../src/core/mesh/primitives.ts';
 import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
 import { evalSH, shCount } from '../src/core/sh/basis.ts';
 import { sphereQuadrature } from '../src/core/sh/quadrature.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 const STRIDE = 64; // transfer computed at 8 bands, as the app does
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 /** Unshadowed transfer (V·64, Float32 like the app's) and unit normals of an icosphere. */
 function sphereScene(subdivisions: number): { transfer: Float32Array; normals: Float64Array; V: number } {

@@ -1,19 +1,9 @@
 import { describe, expect, test } from 'vitest';
 import { NormalEquations } from '../src/core/solve/NormalEquations.ts';
 import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 /** Deterministic PRNG (mulberry32) so failures reproduce. */
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-
 function randomRows(count: number, stride: number, seed: number): { rows: Float32Array; targets: Float64Array; weights: Float64Array } {
   const random = rng(seed);
   const rows = new Float32Array(count * stride);

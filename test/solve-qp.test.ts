@@ -6,6 +6,7 @@ import { constraintMatrix } from '../src/core/solve/constraintDirections.ts';
 import { choleskyFactor, choleskySolve } from '../src/core/solve/cholesky.ts';
 import { icosphere } from '../src/core/mesh/primitives.ts';
 import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 // quadprog (Goldfarb–Idnani as ported from R's quadprog) is the second estimator.
 type QuadprogResult = { solution: number[]; message: string };
@@ -27,17 +28,6 @@ function quadprog(H: Float64Array, g: Float64Array, A: Float64Array, m: number, 
   const result = quadprogSolveQP(D, d, Am, b);
   if (result.message) throw new Error(`quadprog: ${result.message}`);
   return Float64Array.from(result.solution.slice(1));
-}
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }
 
 /** A painted problem at `bands` bands: icosphere normals, bright inside a cap around d, dark elsewhere (LS rings negative). */

@@ -6,6 +6,7 @@ import { createRequire } from 'node:module';
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { nnls, nnlsColumns } from '../src/core/specular/nnls.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 type QuadprogResult = { solution: number[]; value: number[]; message: string };
 const { solveQP } = createRequire(import.meta.url)('quadprog') as {
@@ -28,17 +29,6 @@ function quadprogNNLS(H: Float64Array, f: Float64Array, n: number): Float64Array
   const r = solveQP(D, d, A, b);
   if (r.message) throw new Error(`quadprog: ${r.message}`);
   return Float64Array.from(r.solution.slice(1));
-}
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }
 
 /** A (m×n column-major), b, H = AᵀA, f = Aᵀb. Columns are positive-ish bumps, like lobes. */

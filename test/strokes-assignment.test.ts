@@ -6,6 +6,7 @@ import type { Stroke, SurfacePoint } from '../src/core/formats/Session.ts';
 import { diffusePaintTargets } from '../src/core/strokes/paintTargets.ts';
 import { StrokeAssignment } from '../src/core/strokes/StrokeAssignment.ts';
 import { surfacePointPosition } from '../src/core/strokes/surfacePoint.ts';
+import { mulberry32 } from '../src/core/seededRandom.ts';
 
 // Oracle: distance from every vertex to every segment, no grid.
 function bruteForceOwner(mesh: TriangleMesh, strokes: Stroke[]): Int32Array {
@@ -47,15 +48,6 @@ function randomPath(mesh: TriangleMesh, rand: () => number, length: number): Sur
     face = (face + 1 + Math.floor(rand() * 3)) % faces; // neighbouring indices are nearby on these meshes
   }
   return path;
-}
-
-function mulberry32(seed: number): () => number {
-  return () => {
-    seed = (seed + 0x6d2b79f5) | 0;
-    let t = Math.imul(seed ^ (seed >>> 15), 1 | seed);
-    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }
 
 describe('stroke assignment', () => {

@@ -18,20 +18,10 @@ import { surfaceLog } from '../src/core/surface/surfaceLog.ts';
 import { walkSurface } from '../src/core/surface/surfaceWalk.ts';
 import { faceNormal, pointPosition } from '../src/core/surface/FaceFrame.ts';
 import { screenDirectionOfTangent, tangentFromScreenDirection } from '../src/core/surface/screenDirection.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 const shared = (name: string) => fileURLToPath(new URL(`../../shared/data/meshes/${name}`, import.meta.url));
 const DEG = Math.PI / 180;
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 const position = (mesh: TriangleMesh, p: SurfacePoint) => pointPosition(mesh, p.face, p.bary);
 const dot = (a: ArrayLike<number>, b: ArrayLike<number>) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];

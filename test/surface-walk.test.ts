@@ -13,19 +13,9 @@ import { walkSurface, transportTangent } from '../src/core/surface/surfaceWalk.t
 import { surfaceLog } from '../src/core/surface/surfaceLog.ts';
 import { faceNormal, pointPosition } from '../src/core/surface/FaceFrame.ts';
 import { unfoldEdge } from '../src/core/surface/measureStroke.ts';
+import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 const shared = (name: string) => fileURLToPath(new URL(`../../shared/data/meshes/${name}`, import.meta.url));
-
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 function randomPoint(mesh: TriangleMesh, random: () => number): SurfacePoint {
   const a = random(), b = random();
