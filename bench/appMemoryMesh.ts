@@ -3,11 +3,11 @@
 // src/core/mesh/ply.ts reads: `vertex` x y z float, `face` list uchar int vertex_indices).
 
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import { computeVertexNormals, type TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
-export const BUNNY_OBJ = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
+export const BUNNY_OBJ = fixturePath('meshes/stanford-bunny.obj');
 
 export function loadBunny(): TriangleMesh {
   return parseOBJ(readFileSync(BUNNY_OBJ, 'utf8'), 'stanford-bunny.obj');

@@ -8,7 +8,7 @@
 // Run alone: npx tsx bench/drag.ts
 
 import { readFileSync } from 'node:fs';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { pathToFileURL } from 'node:url';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
 import type { Stroke, SurfacePoint, Vec3 } from '../src/core/formats/Session.ts';
@@ -21,8 +21,9 @@ import { pointPosition } from '../src/core/surface/FaceFrame.ts';
 import { screenDirectionOfTangent, tangentFromScreenDirection } from '../src/core/surface/screenDirection.ts';
 import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 import { median, percentile } from './stats.ts';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
-const BUNNY = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
+const BUNNY = fixturePath('meshes/stanford-bunny.obj');
 const POINTS = 200;
 const SPACING = 0.0008; // model units between stroke points: 1/200 of the 0.16-tall bunny, about a triangle
 const RADIUS = 0.004;

@@ -15,8 +15,9 @@ import { spawn, type ChildProcess } from 'node:child_process';
 import { createServer } from 'node:net';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { chromium, type Page } from 'playwright-core';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
-const BUNNY = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
+const BUNNY = fixturePath('meshes/stanford-bunny.obj');
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const FRAMES = 10;
 const ROUNDS = 5;

@@ -18,8 +18,9 @@ import { OcclusionKernel } from '../src/core/prt/occlusion.ts';
 import { ORIGIN_OFFSET } from '../src/core/prt/computeTransfer.ts';
 import { cosineHemisphereDirections, hammersleySet, vertexRotation } from '../src/core/prt/hemisphereSampling.ts';
 import { NodeTransferPool } from '../src/workers/NodeTransferPool.ts';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
-const BUNNY = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
+const BUNNY = fixturePath('meshes/stanford-bunny.obj');
 const TARGET_SECONDS = 10; // issue: shadowed bunny at 1024 samples in under 10 s on 2 cores
 const EMBREE_MRAYS_PER_CORE = 4; // Embree's occlusion rays, ~4 Mrays/s per core (as quoted in the issue)
 const MEMORY_VERTICES = 1_000_000;

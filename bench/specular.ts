@@ -7,7 +7,7 @@
 //
 // Run alone: npx tsx bench/specular.ts
 import { readFileSync } from 'node:fs';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { pathToFileURL } from 'node:url';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
 import type { Stroke, SurfacePoint, Vec3 } from '../src/core/formats/Session.ts';
@@ -15,8 +15,9 @@ import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
 import { specularRadianceFromSources } from '../src/core/specular/specularShading.ts';
 import { median } from './stats.ts';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
-const bunnyPath = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
+const bunnyPath = fixturePath('meshes/stanford-bunny.obj');
 
 /**
  * A horizontal path across the front of the mesh as seen from `eye`: at each step the

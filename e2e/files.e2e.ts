@@ -2,8 +2,6 @@
 // session and Export environment download files the project's own readers accept; a reload
 // brings the design back; a corrupt autosave starts fresh with a message.
 import { readFileSync } from 'node:fs';
-import { dirname, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Download, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
@@ -14,8 +12,8 @@ import {
   channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
   statusText, viewportGrid, waitForSolves, withApp,
 } from './harness.ts';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
-const sharedData = resolve(dirname(fileURLToPath(import.meta.url)), '../../shared/data');
 
 let browser: Browser;
 let context: BrowserContext;
@@ -142,7 +140,7 @@ describe('files and autosave', () => {
   });
 
   test('opening a model from disk, then a long transfer shows progress with Cancel', async () => {
-    const bust = readFileSync(resolve(sharedData, 'meshes/demosthenes-low-res.obj'));
+    const bust = readFileSync(fixturePath('meshes/demosthenes-low-res.obj'));
     let solves = await solveCount(page);
     await chooseFile('Open model', { name: 'demosthenes-low-res.obj', mimeType: 'text/plain', buffer: bust });
     await waitForSolves(page, solves + 1);
@@ -176,7 +174,7 @@ describe('files and autosave', () => {
   });
 
   test('dropping a model file on the page opens it', async () => {
-    const torus = readFileSync(resolve(sharedData, 'meshes/torus.obj'), 'utf8');
+    const torus = readFileSync(fixturePath('meshes/torus.obj'), 'utf8');
     const solves = await solveCount(page);
     const dataTransfer = await page.evaluateHandle((text) => {
       const transfer = new DataTransfer();

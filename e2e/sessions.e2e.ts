@@ -8,8 +8,9 @@ import { describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import { baseUrl, cornerSquare, frames, newContext, openApp, pixelsAt, screenshot, solveCount, statusText, waitForSolves, watchErrors, withApp } from './harness.ts';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
-const torusObj = readFileSync(resolve(dirname(fileURLToPath(import.meta.url)), '../../shared/data/meshes/torus.obj'));
+const torusObj = readFileSync(fixturePath('meshes/torus.obj'));
 
 let browser: Browser;
 let context: BrowserContext;

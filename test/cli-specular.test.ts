@@ -20,10 +20,11 @@ import { cubeToLatLong } from '../src/core/specular/cubeLatLong.ts';
 import { specularRadianceTowardEye, vertexMirror } from '../src/core/specular/specularShading.ts';
 import { rotateDirection } from '../src/core/specular/rotateDirection.ts';
 import type { Quaternion, Vec3 } from '../src/core/formats/Session.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
 const repoRoot = fileURLToPath(new URL('..', import.meta.url));
 const exe = resolve(repoRoot, 'bin/illumbrush');
-const torusPath = resolve(repoRoot, '../shared/data/meshes/torus.obj');
+const torusPath = fixturePath('meshes/torus.obj');
 const run = (args: string[]) => {
   const r = spawnSync(exe, args, { cwd: repoRoot, encoding: 'utf8', timeout: 120_000 });
   return { status: r.status, stdout: r.stdout, stderr: r.stderr, lines: r.stderr.trim().split('\n').filter((l) => l.length > 0) };

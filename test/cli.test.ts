@@ -15,10 +15,11 @@ import { parseSession } from '../src/core/formats/sessionFile.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { readLightingFile, readRadianceFile, readShadingFile } from '../src/core/formats/outputFiles.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
 const repoRoot = fileURLToPath(new URL('..', import.meta.url));
 const exe = resolve(repoRoot, 'bin/illumbrush');
-const torusPath = resolve(repoRoot, '../shared/data/meshes/torus.obj');
+const torusPath = fixturePath('meshes/torus.obj');
 
 function run(args: string[]) {
   const r = spawnSync(exe, args, { cwd: repoRoot, encoding: 'utf8', timeout: 120_000 });

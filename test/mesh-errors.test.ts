@@ -2,12 +2,12 @@
 
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { parseMesh } from '../src/core/mesh/parseMesh.ts';
 import { MeshError } from '../src/core/mesh/MeshError.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
 const text = (s: string) => new TextEncoder().encode(s);
-const coffeePng = new Uint8Array(readFileSync(fileURLToPath(new URL('../../shared/data/plates/coffee.png', import.meta.url))));
+const coffeePng = new Uint8Array(readFileSync(fixturePath('plates/coffee.png')));
 
 async function meshError(bytes: Uint8Array, fileName: string): Promise<MeshError> {
   try {

@@ -4,7 +4,6 @@
 // alecjacobson/common-3d-test-models) and Oded Stein's torus (CC BY 4.0).
 import { describe, expect, test } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { BufferAttribute, BufferGeometry, DoubleSide, Ray } from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
@@ -12,8 +11,9 @@ import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
 import { buildBvh4, LEAF_MAX } from '../src/core/prt/buildBvh.ts';
 import { OcclusionKernel } from '../src/core/prt/occlusion.ts';
 import { hash32 } from '../src/core/prt/hemisphereSampling.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const dataDir = fileURLToPath(new URL('../../shared/data/meshes/', import.meta.url));
+const dataDir = fixturePath('meshes/');
 const bunny = parseOBJ(readFileSync(dataDir + 'stanford-bunny.obj', 'utf8'), 'stanford-bunny.obj');
 const torusMesh = parseOBJ(readFileSync(dataDir + 'torus.obj', 'utf8'), 'torus.obj');
 

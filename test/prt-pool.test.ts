@@ -2,14 +2,14 @@
 // cancel with an AbortError, and survive for the next job.
 import { afterAll, describe, expect, test } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import { icosphere } from '../src/core/mesh/primitives.ts';
 import { computeTransfer } from '../src/core/prt/computeTransfer.ts';
 import { chunkSize } from '../src/core/prt/TransferScheduler.ts';
 import { NodeTransferPool } from '../src/workers/NodeTransferPool.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const dataDir = fileURLToPath(new URL('../../shared/data/meshes/', import.meta.url));
+const dataDir = fixturePath('meshes/');
 const bunny = parseOBJ(readFileSync(dataDir + 'stanford-bunny.obj', 'utf8'), 'stanford-bunny.obj');
 const torus = parseOBJ(readFileSync(dataDir + 'torus.obj', 'utf8'), 'torus.obj');
 

@@ -3,7 +3,6 @@
 // brute-force visibility oracle), determinism, and input validation.
 import { describe, expect, test } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { evalSH } from '../src/core/sh/basis.ts';
 import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
 import { sphereQuadrature } from '../src/core/sh/quadrature.ts';
@@ -12,8 +11,9 @@ import { parseOBJ } from '../src/core/mesh/obj.ts';
 import { computeVertexNormals, type TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
 import { computeTransfer, ORIGIN_OFFSET } from '../src/core/prt/computeTransfer.ts';
 import { cosineHemisphereDirections, hammersleySet, vertexRotation } from '../src/core/prt/hemisphereSampling.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const dataDir = fileURLToPath(new URL('../../shared/data/meshes/', import.meta.url));
+const dataDir = fixturePath('meshes/');
 const SQRT_4PI = Math.sqrt(4 * Math.PI); // c₀ of a uniform environment of radiance 1 (Y₀ = 1/√(4π))
 
 /** Radiance Σ Tᵢcᵢ of vertex v under the white environment: only c₀ = √(4π) is non-zero. */

@@ -1,6 +1,6 @@
 // Radiance HDR (RGBE): our encoder read back by independent readers — three.js's HDRLoader, a
 // small decoder written here, and OpenImageIO's oiiotool when installed — and our decoder
-// checked against three.js on the shared HDRIs.
+// checked against three.js on the bundled Poly Haven HDRIs.
 //
 // Precision bound: each channel comes back within max(r, g, b)/255.5 of its value (mantissas are
 // rounded to nearest, the exponent bumped when the brightest channel rounds to 256), i.e. a
@@ -13,11 +13,11 @@ import { readFileSync, writeFileSync, mkdtempSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { tmpdir } from 'node:os';
 import { spawnSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
 import fc from 'fast-check';
 import { FloatType } from 'three';
 import { HDRLoader } from 'three/examples/jsm/loaders/HDRLoader.js';
 import { decodeRGBE, encodeRGBE, floatToRGBE } from '../src/core/formats/rgbe.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
 const THREE_SCALE = 256 / 255; // three's HDRLoader reads m·2^(e−128)/255 instead of m·2^(e−136)
 const BOUND = 1 / 255.5;
@@ -179,8 +179,8 @@ describe('our files read by independent readers', () => {
 });
 
 describe('decodeRGBE', () => {
-  it.each(['rooitou_park_1k.hdr', 'studio_small_03_1k.hdr'])('reads shared %s consistently with three.js and re-encodes it losslessly', (name) => {
-    const bytes = new Uint8Array(readFileSync(fileURLToPath(new URL(`../../shared/data/hdri/${name}`, import.meta.url))));
+  it.each(['rooitou_park_1k.hdr', 'studio_small_03_1k.hdr'])('reads %s consistently with three.js and re-encodes it losslessly', (name) => {
+    const bytes = new Uint8Array(readFileSync(fixturePath(`hdri/${name}`)));
     const ours = decodeRGBE(bytes);
     const three = threeDecode(bytes);
     expect([ours.width, ours.height]).toEqual([1024, 512]);

@@ -1,7 +1,6 @@
 // The Rotate-lighting drag (paper §3.2, §4.4, Figures 7, 8, 10): at every mouse move the lighting
 // rotation is updated so that the radiance under the cursor stays the grabbed radiance.
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, test } from 'vitest';
 import { icosphere } from '../src/core/mesh/primitives.ts';
 import { computeVertexNormals, type TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
@@ -18,8 +17,9 @@ import {
 import { createCubeMap, cubeTexelDirections } from '../src/core/specular/CubeMap.ts';
 import { sampleCube } from '../src/core/specular/cubeSampling.ts';
 import { mulberry32 as rng } from '../src/core/seededRandom.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const BUNNY = fileURLToPath(new URL('../../shared/data/meshes/stanford-bunny.obj', import.meta.url));
+const BUNNY = fixturePath('meshes/stanford-bunny.obj');
 
 type V3 = [number, number, number];
 const unit = (v: number[]): V3 => { const l = Math.hypot(v[0], v[1], v[2]); return [v[0] / l, v[1] / l, v[2] / l]; };

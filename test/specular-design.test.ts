@@ -5,7 +5,6 @@
 
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { icosphere } from '../src/core/mesh/primitives.ts';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
@@ -21,8 +20,9 @@ import { createCubeMap, cubeTexelDirections, texelAngle, type CubeMap } from '..
 import { cubeToLatLong } from '../src/core/specular/cubeLatLong.ts';
 import { rotateDirection } from '../src/core/specular/rotateDirection.ts';
 import { latLongDirection } from '../src/core/sh/latlong.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const torusPath = fileURLToPath(new URL('../../shared/data/meshes/torus.obj', import.meta.url));
+const torusPath = fixturePath('meshes/torus.obj');
 const IDENTITY: Quaternion = [0, 0, 0, 1];
 const angle = (a: ArrayLike<number>, b: ArrayLike<number>) => Math.acos(Math.max(-1, Math.min(1, a[0] * b[0] + a[1] * b[1] + a[2] * b[2])));
 const unit = (v: number[]): Vec3 => { const l = Math.hypot(v[0], v[1], v[2]); return [v[0] / l, v[1] / l, v[2] / l]; };

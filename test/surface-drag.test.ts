@@ -6,7 +6,6 @@
 
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { icosphere, planeGrid, torus } from '../src/core/mesh/primitives.ts';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
@@ -19,8 +18,9 @@ import { walkSurface } from '../src/core/surface/surfaceWalk.ts';
 import { faceNormal, pointPosition } from '../src/core/surface/FaceFrame.ts';
 import { screenDirectionOfTangent, tangentFromScreenDirection } from '../src/core/surface/screenDirection.ts';
 import { mulberry32 as rng } from '../src/core/seededRandom.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const shared = (name: string) => fileURLToPath(new URL(`../../shared/data/meshes/${name}`, import.meta.url));
+const meshPath = (name: string) => fixturePath(`meshes/${name}`);
 const DEG = Math.PI / 180;
 
 const position = (mesh: TriangleMesh, p: SurfacePoint) => pointPosition(mesh, p.face, p.bary);
@@ -102,7 +102,7 @@ describe('strokeShapeOf', () => {
   });
 
   it('laying a stroke out where it is gives it back (measure and layout agree)', () => {
-    const bunny = parseOBJ(readFileSync(shared('stanford-bunny.obj'), 'utf8'));
+    const bunny = parseOBJ(readFileSync(meshPath('stanford-bunny.obj'), 'utf8'));
     const { made, shape } = strokeOn(bunny, 120, 0.0008, 0.15, 2, { face: 30_000, bary: [0.3, 0.3, 0.4] }, [1, 0.1, 0.2]);
     const grabbed = grabbedPoint(bunny, shape, 60, 0.5);
     const again = dragStroke(bunny, shape, { edge: 60, fraction: 0.5, at: grabbed.point, direction: grabbed.direction });
@@ -148,9 +148,9 @@ describe('dragStroke keeps the stroke\'s shape (2 % per edge length, 2° per tur
   });
 
   it.each([
-    ['torus.obj', () => parseOBJ(readFileSync(shared('torus.obj'), 'utf8')), 0.05, 0.3, 150],
+    ['torus.obj', () => parseOBJ(readFileSync(meshPath('torus.obj'), 'utf8')), 0.05, 0.3, 150],
     ['the procedural torus', () => torus(1, 0.35, 96, 48), 0.04, 0.3, 150],
-    ['stanford-bunny.obj (200 points)', () => parseOBJ(readFileSync(shared('stanford-bunny.obj'), 'utf8')), 0.0008, 0.15, 200],
+    ['stanford-bunny.obj (200 points)', () => parseOBJ(readFileSync(meshPath('stanford-bunny.obj'), 'utf8')), 0.0008, 0.15, 200],
   ] as const)('over %s, by unfolding the faces each edge crosses', (_name, load, spacing, bend, n) => {
     const mesh = load();
     const faces = mesh.indices.length / 3;
@@ -342,7 +342,7 @@ describe('dragStroke at an open boundary: the stroke stops there and never tears
   });
 
   it('at a hole of the Stanford bunny', () => {
-    const bunny = parseOBJ(readFileSync(shared('stanford-bunny.obj'), 'utf8'));
+    const bunny = parseOBJ(readFileSync(meshPath('stanford-bunny.obj'), 'utf8'));
     const topology = meshTopology(bunny);
     const { shape } = strokeOn(bunny, 30, 0.0006, 0.05, 7, { face: 30_000, bary: [0.3, 0.3, 0.4] }, [1, 0, 0]);
     // Start 5 mm inside a hole's rim and drag the stroke's first point there, heading out of the hole.

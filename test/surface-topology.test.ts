@@ -3,13 +3,13 @@
 
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { icosphere, planeGrid, torus } from '../src/core/mesh/primitives.ts';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import { computeVertexNormals, type TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
 import { MeshTopology, meshTopology } from '../src/core/surface/MeshTopology.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const shared = (name: string) => fileURLToPath(new URL(`../../shared/data/meshes/${name}`, import.meta.url));
+const meshPath = (name: string) => fixturePath(`meshes/${name}`);
 
 function meshOf(positions: number[], indices: number[]): TriangleMesh {
   const p = new Float32Array(positions), i = new Uint32Array(indices);
@@ -71,7 +71,7 @@ describe('MeshTopology', () => {
   });
 
   it('reads the Stanford bunny: holes and unreferenced vertices, as an independent edge count says', () => {
-    const mesh = parseOBJ(readFileSync(shared('stanford-bunny.obj'), 'utf8'));
+    const mesh = parseOBJ(readFileSync(meshPath('stanford-bunny.obj'), 'utf8'));
     const t = meshTopology(mesh);
     expect(meshTopology(mesh)).toBe(t); // cached per mesh
     const use = [...edgeUse(mesh).values()];

@@ -3,7 +3,6 @@
 
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { icosphere, planeGrid } from '../src/core/mesh/primitives.ts';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
@@ -14,8 +13,9 @@ import { surfaceLog } from '../src/core/surface/surfaceLog.ts';
 import { faceNormal, pointPosition } from '../src/core/surface/FaceFrame.ts';
 import { unfoldEdge } from '../src/core/surface/measureStroke.ts';
 import { mulberry32 as rng } from '../src/core/seededRandom.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const shared = (name: string) => fileURLToPath(new URL(`../../shared/data/meshes/${name}`, import.meta.url));
+const meshPath = (name: string) => fixturePath(`meshes/${name}`);
 
 function randomPoint(mesh: TriangleMesh, random: () => number): SurfacePoint {
   const a = random(), b = random();
@@ -158,8 +158,8 @@ describe('walkSurface on a sphere', () => {
 });
 
 describe('walkSurface is reversible, and surfaceLog inverts it', () => {
-  const bunny = parseOBJ(readFileSync(shared('stanford-bunny.obj'), 'utf8'));
-  const torus = parseOBJ(readFileSync(shared('torus.obj'), 'utf8'));
+  const bunny = parseOBJ(readFileSync(meshPath('stanford-bunny.obj'), 'utf8'));
+  const torus = parseOBJ(readFileSync(meshPath('torus.obj'), 'utf8'));
 
   it.each([
     ['torus.obj', torus, 0.3],

@@ -1,12 +1,12 @@
-// The shared test meshes (../shared/data/MANIFEST.md) load with the stated counts, with every
+// The bundled test meshes (test/fixtures/README.md) load with the stated counts, with every
 // vertex of the file kept in order, including the ones no face uses.
 
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
 import { parseMesh } from '../src/core/mesh/parseMesh.ts';
+import { fixturePath } from './fixtures/fixturePath.ts';
 
-const shared = (name: string) => fileURLToPath(new URL(`../../shared/data/meshes/${name}`, import.meta.url));
+const meshPath = (name: string) => fixturePath(`meshes/${name}`);
 
 /** The i-th "v" line's coordinates, read directly from the text as the oracle for vertex order. */
 function vLine(text: string, i: number): number[] {
@@ -17,14 +17,14 @@ function vLine(text: string, i: number): number[] {
   throw new Error(`no v line ${i}`);
 }
 
-describe('shared meshes (MANIFEST.md counts)', () => {
+describe('fixture meshes (test/fixtures/README.md counts)', () => {
   it.each([
     ['stanford-bunny.obj', 35947, 69451, 1113],
     ['torus.obj', 2304, 4608, 0],
     ['spot.obj', 2930, 5856, 0],
     ['demosthenes-low-res.obj', 8394, 16719, 0],
   ])('%s: %i vertices, %i triangles, %i unreferenced', async (name, vertices, triangles, unreferenced) => {
-    const text = readFileSync(shared(name), 'utf8');
+    const text = readFileSync(meshPath(name), 'utf8');
     const mesh = await parseMesh(new TextEncoder().encode(text), name);
     expect(mesh.positions.length / 3).toBe(vertices);
     expect(mesh.indices.length / 3).toBe(triangles);
