@@ -4,7 +4,6 @@
 // (window row j = texel row t), same lobe — for Phong and GGX. Also prints the GPU time.
 
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { existsSync } from 'node:fs';
 import { chromium, type Browser } from 'playwright-core';
 import { icosphere } from '../src/core/mesh/primitives.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
@@ -12,7 +11,7 @@ import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts'
 import { prefilterCube } from '../src/core/specular/specularSources.ts';
 import { lobeUniforms, packSources, prefilterFragmentShader, prefilterVertexShader } from '../src/render/specularShading.glsl.ts';
 
-const CHROMIUM = '/usr/bin/chromium';
+import { CHROMIUM, requireChromium } from './requiredTool.ts';
 const SIZE = 32;
 
 function lighting(material: SpecularMaterial) {
@@ -29,9 +28,10 @@ function lighting(material: SpecularMaterial) {
   return design.solve([0, 0, 0, 1]);
 }
 
-describe.skipIf(!existsSync(CHROMIUM))('prefilter shader on WebGL 2 (Chromium, SwiftShader)', () => {
+describe('prefilter shader on WebGL 2 (Chromium, SwiftShader)', () => {
   let browser: Browser;
   beforeAll(async () => {
+    requireChromium();
     browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
   }, 60_000);
   afterAll(async () => { await browser?.close(); });

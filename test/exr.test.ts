@@ -1,12 +1,13 @@
 // The OpenEXR writer, read back by two independent readers: three.js's EXRLoader (in process)
-// and OpenImageIO's oiiotool (when it is on PATH) — every pixel, half and float, raw and ZIP.
+// and OpenImageIO's oiiotool (Debian's openimageio-tools; the test fails naming it when it is missing) — every pixel, half and float, raw and ZIP.
 
-import { describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { deflateSync } from 'node:zlib';
+import { requireOiiotool } from './requiredTool.ts';
 import { FloatType } from 'three';
 import { EXRLoader } from 'three/examples/jsm/loaders/EXRLoader.js';
 import { encodeEXR, encodeEXRAsync, floatToHalf, type EXRCompression, type EXRPixelType } from '../src/core/formats/exr.ts';
@@ -90,9 +91,8 @@ describe('encodeEXR read back by three.js EXRLoader', () => {
   });
 });
 
-const oiiotool = spawnSync('oiiotool', ['--version'], { encoding: 'utf8' }).status === 0;
-
-describe.skipIf(!oiiotool)('encodeEXR read back by oiiotool', () => {
+describe('encodeEXR read back by oiiotool', () => {
+  beforeAll(requireOiiotool);
   it.each(cases)('%s, %s: format and every pixel', (pixelType, compression) => {
     const dir = mkdtempSync(join(tmpdir(), 'ib-exr-'));
     try {

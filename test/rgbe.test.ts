@@ -1,5 +1,5 @@
 // Radiance HDR (RGBE): our encoder read back by independent readers — three.js's HDRLoader, a
-// small decoder written here, and OpenImageIO's oiiotool when installed — and our decoder
+// small decoder written here, and OpenImageIO's oiiotool (Debian's openimageio-tools, required) — and our decoder
 // checked against three.js on the bundled Poly Haven HDRIs.
 //
 // Precision bound: each channel comes back within max(r, g, b)/255.5 of its value (mantissas are
@@ -18,6 +18,7 @@ import { FloatType } from 'three';
 import { HDRLoader } from 'three/examples/jsm/loaders/HDRLoader.js';
 import { decodeRGBE, encodeRGBE, floatToRGBE } from '../src/core/formats/rgbe.ts';
 import { fixturePath } from './fixtures/fixturePath.ts';
+import { requireOiiotool } from './requiredTool.ts';
 
 const THREE_SCALE = 256 / 255; // three's HDRLoader reads m·2^(e−128)/255 instead of m·2^(e−136)
 const BOUND = 1 / 255.5;
@@ -145,13 +146,8 @@ describe('our files read by independent readers', () => {
     expectWithinBound(threeRGB, source, THREE_SCALE);
   });
 
-  it('oiiotool (OpenImageIO) reads the same pixel values', (ctx) => {
-    const probe = spawnSync('oiiotool', ['--version'], { encoding: 'utf8' });
-    if (probe.error || probe.status !== 0) {
-      console.log('skipped: oiiotool is not on PATH (Debian package openimageio-tools)');
-      ctx.skip();
-      return;
-    }
+  it('oiiotool (OpenImageIO) reads the same pixel values', () => {
+    requireOiiotool();
     const dir = mkdtempSync(join(tmpdir(), 'ib-rgbe-'));
     try {
       const [w, h] = [40, 20];

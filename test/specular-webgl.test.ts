@@ -4,12 +4,11 @@
 // (LINEAR, seamless filtering) — so the viewport can upload the cube as it is.
 
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { existsSync } from 'node:fs';
 import { chromium, type Browser } from 'playwright-core';
 import { createCubeMap, directionToFace, directionToTexel, faceOffset } from '../src/core/specular/CubeMap.ts';
 import { sampleCube } from '../src/core/specular/cubeSampling.ts';
 
-const CHROMIUM = '/usr/bin/chromium';
+import { CHROMIUM, requireChromium } from './requiredTool.ts';
 const N = 8;
 
 // Texel values: distinct per texel and exactly representable as halves (k/64 + face).
@@ -102,9 +101,10 @@ async function gpuSample(browser: Browser, dirs: number[], filter: 'NEAREST' | '
   }
 }
 
-describe.skipIf(!existsSync(CHROMIUM))('cube map on WebGL 2 (Chromium, SwiftShader)', () => {
+describe('cube map on WebGL 2 (Chromium, SwiftShader)', () => {
   let browser: Browser;
   beforeAll(async () => {
+    requireChromium();
     browser = await chromium.launch({ executablePath: CHROMIUM, headless: true, args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
   }, 60_000);
   afterAll(async () => { await browser?.close(); });
