@@ -152,3 +152,68 @@ describe('STL', () => {
     expect(Array.from(mesh.indices)).toEqual([0, 1, 2, 0, 2, 3]);
   });
 });
+
+describe('PLY triangle strips (tristrips, −1 between strips)', () => {
+  const header = (format: string, vertices: number, listType: string, strips: number) =>
+    `ply\nformat ${format} 1.0\nelement vertex ${vertices}\nproperty float x\nproperty float y\nproperty float z\n` +
+    `element tristrips ${strips}\nproperty list int ${listType} vertex_indices\nend_header\n`;
+  const asciiPly = (vertices: number[][], strips: number[][], listType = 'int') =>
+    ascii(header('ascii', vertices.length, listType, strips.length) +
+      vertices.map((v) => v.join(' ')).join('\n') + '\n' + strips.map((s) => `${s.length} ${s.join(' ')}`).join('\n') + '\n');
+  const binaryPly = (vertices: number[][], strips: number[][], littleEndian: boolean, listType: 'int' | 'uint' = 'int') =>
+    binaryFile(header(`binary_${littleEndian ? 'little' : 'big'}_endian`, vertices.length, listType, strips.length), (w) => {
+      w.littleEndian = littleEndian;
+      vertices.forEach((v) => v.forEach((x) => w.f32(x)));
+      strips.forEach((s) => { w.i32(s.length); s.forEach((i) => (listType === 'int' ? w.i32(i) : w.u32(i < 0 ? 0xffffffff : i))); });
+    });
+
+  it('a 2 × 3 grid as one strip: alternating winding, every triangle counter-clockwise seen from +z', async () => {
+    // v1 v3 v5      the strip 1 0 3 2 5 4 zig-zags along the grid; its first triangle (1, 0, 3)
+    // v0 v2 v4      is counter-clockwise seen from +z, so all four must be.
+    const grid = [[0, 0, 0], [0, 1, 0], [1, 0, 0], [1, 1, 0], [2, 0, 0], [2, 1, 0]];
+    const mesh = await parseMesh(asciiPly(grid, [[1, 0, 3, 2, 5, 4]]), 'grid.ply');
+    expect(Array.from(mesh.positions)).toEqual(grid.flat());
+    expect(Array.from(mesh.indices)).toEqual([1, 0, 3, 3, 0, 2, 3, 2, 5, 5, 2, 4]);
+    expect(Array.from(mesh.normals)).toEqual(grid.flatMap(() => [0, 0, 1]));
+  });
+
+  it('drops triangles with a repeated index but keeps counting them for the parity', async () => {
+    const points = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [2, 1, 0]];
+    // Triangles k = 0 … 3: (0,1,2), (2,1,2) dropped, (2,2,3) dropped, k = 3 odd: (3,2,4).
+    const mesh = await parseMesh(asciiPly(points, [[0, 1, 2, 2, 3, 4]]), 'degenerate.ply');
+    expect(Array.from(mesh.indices)).toEqual([0, 1, 2, 3, 2, 4]);
+  });
+
+  // A unit cube, each face one strip b c a d of its counter-clockwise (outward) quad a b c d,
+  // the strips split over two tristrips instances with −1 between (and one trailing −1).
+  const CUBE = [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]];
+  const CUBE_STRIPS = [[3, 2, 0, 1, -1, 5, 6, 4, 7, -1, 1, 5, 0, 4], [7, 6, 3, 2, -1, 4, 7, 0, 3, -1, 2, 6, 1, 5, -1]];
+  const CUBE_TRIANGLES = [
+    [3, 2, 0], [0, 2, 1], [5, 6, 4], [4, 6, 7], [1, 5, 0], [0, 5, 4],
+    [7, 6, 3], [3, 6, 2], [4, 7, 0], [0, 7, 3], [2, 6, 1], [1, 6, 5],
+  ];
+  const cubeAsFaces = () => ascii(
+    'ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n' +
+    'element face 12\nproperty list uchar int vertex_indices\nend_header\n' +
+    CUBE.map((v) => v.join(' ')).join('\n') + '\n' + CUBE_TRIANGLES.map((t) => `3 ${t.join(' ')}`).join('\n') + '\n');
+
+  it('a cube as strips equals the cube as faces, ASCII and binary little/big-endian, outward normals', async () => {
+    const faces = await parseMesh(cubeAsFaces(), 'cube-faces.ply');
+    expect(Array.from(faces.indices)).toEqual(CUBE_TRIANGLES.flat());
+    expectSameMesh(await parseMesh(asciiPly(CUBE, CUBE_STRIPS), 'cube-strips.ply'), faces);
+    expectSameMesh(await parseMesh(binaryPly(CUBE, CUBE_STRIPS, true), 'cube-le.ply'), faces);
+    expectSameMesh(await parseMesh(binaryPly(CUBE, CUBE_STRIPS, false), 'cube-be.ply'), faces);
+    // −1 written into an unsigned int list reads as 2³² − 1: still a separator.
+    expectSameMesh(await parseMesh(binaryPly(CUBE, CUBE_STRIPS, true, 'uint'), 'cube-uint.ply'), faces);
+    // Closed and consistently wound: every corner's normal points away from the centre.
+    CUBE.forEach((corner, v) => {
+      const outward = corner.map((x) => x - 0.5);
+      const n = faces.normals.subarray(3 * v, 3 * v + 3);
+      expect(n[0] * outward[0] + n[1] * outward[1] + n[2] * outward[2]).toBeGreaterThan(0.4);
+    });
+  });
+
+  it('a strip index outside the vertices names the strip element', async () => {
+    await expect(parseMesh(asciiPly(CUBE, [[0, 1, 9]]), 'bad.ply')).rejects.toThrow('bad.ply: tristrips 0 refers to vertex 9, but there are only 8 vertices');
+  });
+});

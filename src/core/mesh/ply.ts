@@ -1,11 +1,14 @@
 // Stanford PLY (ASCII, binary little- and big-endian), read by our own code rather than three's
 // PLYLoader so that src/core stays free of three.js and errors name the file and the element.
 // Vertex i is the i-th instance of the `vertex` element; faces (`vertex_indices` or
-// `vertex_index` lists of any length) are fanned into triangles in file order; every other
-// element and property is read past and ignored.
+// `vertex_index` lists of any length) are fanned into triangles and triangle strips (`tristrips`
+// elements, strips separated by −1) unrolled, all in file order; every other element and property
+// is read past and ignored. Nothing is allocated for more elements than the bytes after the
+// header can hold, so a header claiming 2³¹ vertices is a "truncated" error, not an out-of-memory.
 
 import { MeshError } from './MeshError.ts';
 import { finishMesh } from './finishMesh.ts';
+import { unrollTriangleStrips } from './triangleStrips.ts';
 import type { TriangleMesh } from './TriangleMesh.ts';
 
 type ScalarType = 'int8' | 'uint8' | 'int16' | 'uint16' | 'int32' | 'uint32' | 'float32' | 'float64';
@@ -100,6 +103,20 @@ function readHeader(bytes: Uint8Array, fileName: string): PlyHeader {
 /** A cursor over the body that yields one scalar at a time, whatever the encoding. */
 interface ScalarReader {
   read(type: ScalarType, what: string): number;
+  /** What is left to read: bytes (binary) or number tokens (ASCII). */
+  remaining(): number;
+}
+
+/**
+ * The least an instance of `element` can take in the body: in binary its scalars and list counts
+ * (lists may be empty), in ASCII one token for each property. Used to refuse counts the file
+ * cannot hold before allocating for them.
+ */
+function minimumSize(element: PlyElement, binary: boolean): number {
+  if (!binary) return element.properties.length;
+  let size = 0;
+  for (const p of element.properties) size += TYPE_SIZE[p.countType ?? p.type];
+  return size;
 }
 
 function binaryReader(bytes: Uint8Array, offset: number, littleEndian: boolean, fileName: string): ScalarReader {
@@ -123,6 +140,7 @@ function binaryReader(bytes: Uint8Array, offset: number, littleEndian: boolean, 
       pos += size;
       return value;
     },
+    remaining: () => bytes.byteLength - pos,
   };
 }
 
@@ -141,7 +159,18 @@ function asciiReader(bytes: Uint8Array, offset: number, fileName: string): Scala
       }
       return value;
     },
+    remaining: () => tokens.length - next,
   };
+}
+
+/** Reads one list property's items (the count first), or skips them when `into` is omitted. */
+function readList(reader: ScalarReader, prop: PlyProperty, what: string, into?: number[]): number {
+  const n = reader.read(prop.countType!, what);
+  for (let k = 0; k < n; k++) {
+    const value = reader.read(prop.type, what);
+    into?.push(value);
+  }
+  return n;
 }
 
 export function parsePLY(bytes: Uint8Array, fileName = 'mesh.ply'): TriangleMesh {
@@ -150,18 +179,29 @@ export function parsePLY(bytes: Uint8Array, fileName = 'mesh.ply'): TriangleMesh
     ? asciiReader(bytes, header.bodyOffset, fileName)
     : binaryReader(bytes, header.bodyOffset, header.format === 'binary_little_endian', fileName);
 
+  const binary = header.format !== 'ascii';
   let positions: Float32Array | undefined;
   let normals: Float32Array | undefined;
   const triangles: number[] = [];
   let sawFaces = false;
   const vertexTotal = header.elements.find((e) => e.name === 'vertex')?.count ?? 0;
-  const checkIndex = (i: number, f: number): number => {
-    if (!Number.isInteger(i) || i < 0 || i >= vertexTotal) throw new MeshError(fileName, `face ${f} refers to vertex ${i}, but there are only ${vertexTotal} vertices`);
+  const checkIndex = (i: number, what: string): number => {
+    if (!Number.isInteger(i) || i < 0 || i >= vertexTotal) throw new MeshError(fileName, `${what} refers to vertex ${i}, but there are only ${vertexTotal} vertices`);
     return i;
+  };
+  const indexList = (element: PlyElement): number => {
+    const slot = element.properties.findIndex((p) => p.countType && (p.name === 'vertex_indices' || p.name === 'vertex_index'));
+    if (slot < 0) throw new MeshError(fileName, `PLY "${element.name}" element has no vertex_indices list`);
+    return slot;
   };
 
   for (const element of header.elements) {
     const props = element.properties;
+    // An instance with no properties takes no bytes: nothing to read however many there are.
+    if (props.length === 0 && element.name !== 'vertex') continue;
+    // Fewer bytes than the count needs: read (without storing) up to the end, which names the
+    // element where the file runs out, instead of allocating for a count that is not there.
+    const fits = element.count * minimumSize(element, binary) <= reader.remaining();
     if (element.name === 'vertex') {
       if (positions) throw new MeshError(fileName, 'PLY has two "vertex" elements');
       const slot = (name: string) => props.findIndex((p) => p.name === name && !p.countType);
@@ -169,20 +209,18 @@ export function parsePLY(bytes: Uint8Array, fileName = 'mesh.ply'): TriangleMesh
       if (px < 0 || py < 0 || pz < 0) throw new MeshError(fileName, 'PLY "vertex" element lacks x, y and z properties');
       const nx = slot('nx'), ny = slot('ny'), nz = slot('nz');
       const hasNormals = nx >= 0 && ny >= 0 && nz >= 0;
-      positions = new Float32Array(3 * element.count);
-      if (hasNormals) normals = new Float32Array(3 * element.count);
+      const store = fits ? element.count : 0;
+      positions = new Float32Array(3 * store);
+      if (hasNormals) normals = new Float32Array(3 * store);
       const values = new Float64Array(props.length);
       for (let v = 0; v < element.count; v++) {
         for (let p = 0; p < props.length; p++) {
           const prop = props[p];
           const what = `vertex ${v}`;
-          if (prop.countType) {
-            const n = reader.read(prop.countType, what);
-            for (let k = 0; k < n; k++) reader.read(prop.type, what);
-          } else {
-            values[p] = reader.read(prop.type, what);
-          }
+          if (prop.countType) readList(reader, prop, what);
+          else values[p] = reader.read(prop.type, what);
         }
+        if (v >= store) continue;
         positions[3 * v] = values[px];
         positions[3 * v + 1] = values[py];
         positions[3 * v + 2] = values[pz];
@@ -193,45 +231,57 @@ export function parsePLY(bytes: Uint8Array, fileName = 'mesh.ply'): TriangleMesh
         }
       }
     } else if (element.name === 'face') {
-      const listSlot = props.findIndex((p) => p.countType && (p.name === 'vertex_indices' || p.name === 'vertex_index'));
-      if (listSlot < 0) throw new MeshError(fileName, 'PLY "face" element has no vertex_indices list');
+      const listSlot = indexList(element);
       sawFaces = true;
       for (let f = 0; f < element.count; f++) {
         const what = `face ${f}`;
         for (let p = 0; p < props.length; p++) {
           const prop = props[p];
           if (!prop.countType) { reader.read(prop.type, what); continue; }
+          if (p !== listSlot) { readList(reader, prop, what); continue; }
           const n = reader.read(prop.countType, what);
-          if (p !== listSlot) {
-            for (let k = 0; k < n; k++) reader.read(prop.type, what);
-            continue;
-          }
           if (n < 3) throw new MeshError(fileName, `face ${f} has ${n} vertices (a face needs at least 3)`);
-          const first = checkIndex(reader.read(prop.type, what), f);
-          let previous = checkIndex(reader.read(prop.type, what), f);
+          const first = checkIndex(reader.read(prop.type, what), what);
+          let previous = checkIndex(reader.read(prop.type, what), what);
           for (let k = 2; k < n; k++) {
-            const current = checkIndex(reader.read(prop.type, what), f);
+            const current = checkIndex(reader.read(prop.type, what), what);
             triangles.push(first, previous, current);
             previous = current;
           }
         }
       }
+    } else if (element.name === 'tristrips') {
+      const listSlot = indexList(element);
+      sawFaces = true;
+      const strip: number[] = [];
+      for (let t = 0; t < element.count; t++) {
+        const what = `tristrips ${t}`;
+        for (let p = 0; p < props.length; p++) {
+          const prop = props[p];
+          if (!prop.countType) { reader.read(prop.type, what); continue; }
+          if (p !== listSlot) { readList(reader, prop, what); continue; }
+          strip.length = 0;
+          readList(reader, prop, what, strip);
+          // −1 separates strips; written as an unsigned int it reads as 2³² − 1.
+          const separator = (i: number) => i === -1 || (prop.type === 'uint32' && i === 0xffffffff);
+          for (const i of strip) if (!separator(i)) checkIndex(i, what);
+          unrollTriangleStrips(strip, separator, triangles);
+        }
+      }
     } else {
       // Skip an element we do not use (edges, materials, …) property by property.
       for (let e = 0; e < element.count; e++) {
+        const what = `element "${element.name}" ${e}`;
         for (const prop of props) {
-          const what = `element "${element.name}" ${e}`;
-          if (prop.countType) {
-            const n = reader.read(prop.countType, what);
-            for (let k = 0; k < n; k++) reader.read(prop.type, what);
-          } else {
-            reader.read(prop.type, what);
-          }
+          if (prop.countType) readList(reader, prop, what);
+          else reader.read(prop.type, what);
         }
       }
     }
+    if (!fits) throw new MeshError(fileName, `truncated: the file ends before the ${element.count} "${element.name}" elements its header declares`);
   }
   if (!positions) throw new MeshError(fileName, 'PLY has no "vertex" element');
-  if (!sawFaces || triangles.length === 0) throw new MeshError(fileName, 'PLY has no faces (point clouds are not meshes)');
+  if (!sawFaces) throw new MeshError(fileName, 'PLY has no faces (point clouds are not meshes)');
+  if (triangles.length === 0) throw new MeshError(fileName, 'PLY has no faces (its faces or triangle strips make no triangle)');
   return finishMesh(fileName, positions, new Uint32Array(triangles), normals);
 }
