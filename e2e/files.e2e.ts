@@ -10,7 +10,7 @@ import { shToLatLong } from '../src/core/sh/latlong.ts';
 import { targetRadianceFromPick } from '../src/app/colorPick.ts';
 import {
   channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
-  statusText, viewportGrid, waitForSolves, withApp,
+  statusText, viewportGrid, waitForComputedTransfer, waitForSolves, withApp,
 } from './harness.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
@@ -115,7 +115,7 @@ describe('files and autosave', () => {
     await frames(page);
     const before = await pixelsAt(page, strokePath);
     await page.reload();
-    await waitForSolves(page, 1);
+    await waitForComputedTransfer(page);
     await screenshot(page, '07-after-reload');
     expect(await page.getByRole('checkbox', { name: 'Show strokes' }).isChecked()).toBe(false);
     const after = await pixelsAt(page, strokePath);
@@ -129,7 +129,7 @@ describe('files and autosave', () => {
   test('a corrupt autosave is set aside with a message, and the bunny opens under the default light', async () => {
     await page.evaluate(() => localStorage.setItem('illumination-brush:session', '{"format": "illumination-brush-session", "version": 1, "mesh": 42}'));
     await page.reload();
-    await waitForSolves(page, 1);
+    await waitForComputedTransfer(page);
     await expect.poll(() => statusText(page)).toMatch(/autosaved design could not be read/i);
     await screenshot(page, '08-corrupt-autosave');
     const rect = (await page.getByLabel('Viewport').boundingBox())!;
@@ -144,6 +144,7 @@ describe('files and autosave', () => {
     let solves = await solveCount(page);
     await chooseFile('Open model', { name: 'demosthenes-low-res.obj', mimeType: 'text/plain', buffer: bust });
     await waitForSolves(page, solves + 1);
+    await waitForComputedTransfer(page);
     await screenshot(page, '09-bust-opened');
     expect(await page.locator('#model-readout').textContent()).toMatch(/demosthenes-low-res\.obj · 8,394 vertices/);
     const rect = (await page.getByLabel('Viewport').boundingBox())!;
@@ -185,6 +186,7 @@ describe('files and autosave', () => {
     expect(await page.locator('#viewport-wrap').getAttribute('class')).toMatch(/dropping/);
     await page.dispatchEvent('canvas[aria-label="Viewport"]', 'drop', { dataTransfer });
     await waitForSolves(page, solves + 1);
+    await waitForComputedTransfer(page);
     await screenshot(page, '11-dropped-torus');
     expect(await page.locator('#model-readout').textContent()).toMatch(/torus\.obj · 2,304 vertices · 4,608 triangles/);
     expect(await page.locator('#viewport-wrap').getAttribute('class')).not.toMatch(/dropping/);

@@ -38,10 +38,19 @@ export function watchErrors(page: Page): string[] {
   return errors;
 }
 
-/** Opens the app and waits until its light has been solved at least once and drawn. */
+/**
+ * Opens the app and waits until its light has been solved on the computed transfer (not the
+ * preview painted on while it computes) and drawn, so pixels compared later do not change under a test.
+ */
 export async function openApp(page: Page, query = `?samples=${TEST_SAMPLES}`): Promise<void> {
   await page.goto(new URL(query, baseUrl()).href);
-  await waitForSolves(page, 1);
+  await waitForComputedTransfer(page);
+}
+
+/** Waits until the light shown was solved on the computed transfer, then for two frames. */
+export async function waitForComputedTransfer(page: Page): Promise<void> {
+  await page.waitForFunction(() => document.querySelector<HTMLCanvasElement>('canvas[aria-label="Viewport"]')?.dataset.transfer === 'computed', undefined, { timeout: 90_000 });
+  await frames(page);
 }
 
 export async function solveCount(page: Page): Promise<number> {

@@ -7,7 +7,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
-import { baseUrl, cornerSquare, frames, newContext, openApp, pixelsAt, screenshot, solveCount, statusText, waitForSolves, watchErrors, withApp } from './harness.ts';
+import { baseUrl, cornerSquare, frames, newContext, openApp, pixelsAt, screenshot, solveCount, statusText, waitForComputedTransfer, waitForSolves, watchErrors, withApp } from './harness.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
 const torusObj = readFileSync(fixturePath('meshes/torus.obj'));
@@ -85,6 +85,7 @@ describe('sessions', () => {
     const solves = await solveCount(page);
     await choose('Open model', 'torus.obj', torusObj);
     await waitForSolves(page, solves + 1);
+    await waitForComputedTransfer(page);
     await screenshot(page, '12-session-torus');
     expect(await page.locator('#model-readout').textContent()).toMatch(/torus\.obj · 2,304 vertices/);
     const saved = await savedSession();
@@ -100,7 +101,7 @@ describe('sessions', () => {
     await other.route('**/designs/ring.ibsession.json', (route) => route.fulfill({ body: session('meshes/torus.obj', [100, 101, 102, 103, 104]), contentType: 'application/json' }));
     await other.route('**/designs/meshes/torus.obj', (route) => route.fulfill({ body: torusObj, contentType: 'text/plain' }));
     await other.goto(new URL('?samples=64&session=designs/ring.ibsession.json', baseUrl()).href);
-    await waitForSolves(other, 1);
+    await waitForComputedTransfer(other);
     await other.screenshot({ path: resolve(dirname(fileURLToPath(import.meta.url)), 'screenshots/13-session-url.png') });
     expect(await other.locator('#model-readout').textContent()).toMatch(/torus\.obj · 2,304 vertices/);
     // The design now lives in the autosave: the address no longer names the session, so a reload keeps edits.

@@ -398,10 +398,7 @@ export class App {
   // ——— painting ———
 
   private paintBlocker(): string | null {
-    if (this.engine.ready) return null;
-    return this.engine.computing
-      ? 'The light transport is still being computed: painting starts when it is ready.'
-      : 'Painting needs the light transport: press Solve to compute it.';
+    return this.engine.ready ? null : 'Painting needs the light transport: press Solve to compute it.';
   }
 
   private pick(clientX: number, clientY: number): SurfaceHit | null {
@@ -448,10 +445,12 @@ export class App {
     if (report.specular) this.specularSolved(report.specular.lighting, report.specular.milliseconds);
     this.panorama.update(lighting.coefficients, lighting.bands, this.prefs.exposure);
     const n = lighting.bands * lighting.bands;
-    if (!this.engine.stale && report.diffuse) this.ui.lightingReadout.textContent = `${lighting.bands} bands (${n} coefficients) · ${report.paintedVertices.toLocaleString('en')} painted vertices · solved in ${report.milliseconds.toFixed(1)} ms`;
+    const preview = this.engine.previewing;
+    if (!this.engine.stale && report.diffuse) this.ui.lightingReadout.textContent = `${lighting.bands} bands (${n} coefficients) · ${report.paintedVertices.toLocaleString('en')} painted vertices · solved in ${report.milliseconds.toFixed(1)} ms${preview ? ' · preview transport (no shadows yet)' : ''}`;
     else if (this.engine.stale) this.ui.lightingReadout.textContent = `${report.paintedVertices.toLocaleString('en')} painted vertices · out of date: press Solve`;
     this.ui.solve.classList.toggle('stale', this.engine.stale);
     if (!this.engine.stale) this.ui.canvas.dataset.solves = String(++this.solves);
+    this.ui.canvas.dataset.transfer = preview ? 'preview' : 'computed';
   }
 
   /** The specular readout and the cross view after a specular solve. */
@@ -647,10 +646,7 @@ export class App {
   // ——— rotating the lighting ———
 
   private rotateBlocker(): string | null {
-    if (this.engine.ready) return null;
-    return this.engine.computing
-      ? 'The light transport is still being computed: the light can be grabbed when it is ready.'
-      : 'Rotate lighting needs the light transport: press Solve to compute it.';
+    return this.engine.ready ? null : 'Rotate lighting needs the light transport: press Solve to compute it.';
   }
 
   /** Starts a live rotation from the document's; false when another drag is going on. */
@@ -860,7 +856,8 @@ export class App {
     ui.redo.addEventListener('click', () => this.redo());
     ui.helpButton.addEventListener('click', () => this.help.toggle());
     ui.solve.addEventListener('click', () => {
-      if (this.engine.ready) this.engine.solve();
+      // A cancelled or failed transfer is computed again; the preview light is solved meanwhile.
+      if (this.engine.ready && !(this.engine.previewing && !this.engine.computing)) this.engine.solve();
       else if (!this.engine.computing && this.state) void this.show(this.state, { solve: true, frame: false });
     });
     this.viewport.controls.addEventListener('start', () => this.hover(null));

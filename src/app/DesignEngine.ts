@@ -1,8 +1,11 @@
 // Brings the viewport in line with a design state: the model on screen, its transfer (fetched or
 // computed, with progress), the DiffuseDesign that turns strokes into lighting, and the lighting
-// in every view (model, corner sphere, panorama). While a model's transfer is being computed it is
-// shown under the exact unshadowed transfer, and painting waits. Hidden strokes (strokeUi.ts) are
-// left out of the design; the selected stroke is outlined on the surface.
+// in every view (model, corner sphere, panorama). Painting never waits for the transfer (paper §3:
+// "the user can immediately start painting"): while a model's transfer is being computed, the
+// design runs on a preview transfer — the model's previous transfer when it has one, else the
+// exact unshadowed transfer (cosineLobe.ts) — and is rebuilt, strokes and all, on the computed one
+// when it arrives. Hidden strokes (strokeUi.ts) are left out of the design; the selected stroke is
+// outlined on the surface.
 //
 // The lighting is kept twice: `frameLighting`, the solve's C in the design's own frame, and
 // `lighting`, C turned by the session rotation, which is what every view shows and Export writes.
@@ -23,7 +26,6 @@ import { defaultLighting } from '../core/design/shading.ts';
 import { isIdentityRotation, rotateLighting } from '../core/design/lightingRotation.ts';
 import { IDENTITY_QUATERNION } from '../core/rotation/quaternion.ts';
 import { unshadowedTransfer } from '../core/sh/cosineLobe.ts';
-import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
 import type { ModelView, Viewport } from '../render/Viewport.ts';
 import { transferCovers, transferOptionsOf, type DesignState, type LoadedModel } from './DesignState.ts';
 import type { TransferService } from './TransferService.ts';
@@ -75,6 +77,8 @@ export class DesignEngine {
   /** Id of the stroke outlined as selected, or null. */
   private selected: string | null = null;
   private transfer: { model: LoadedModel; options: TransferOptions } | null = null;
+  /** The transfer the design was built on (null: the unshadowed preview). */
+  private designTransfer: { model: LoadedModel; options: TransferOptions } | null = null;
   private pending: { model: LoadedModel; options: TransferOptions; abort: AbortController; done: Promise<void> } | null = null;
   /** After every solve, and when the lighting goes out of date (deferred mode). */
   onSolved: ((report: SolveReport) => void) | null = null;
@@ -91,6 +95,13 @@ export class DesignEngine {
 
   get ready(): boolean {
     return this.design !== null;
+  }
+
+  /** Whether the design runs on a preview transfer (the one the settings ask for is not here yet). */
+  get previewing(): boolean {
+    const { design, designTransfer: built, state } = this;
+    if (!design || !state) return false;
+    return !(built && built.model === state.model && transferCovers(built.options, transferOptionsOf(state.session)));
   }
 
   get computing(): boolean {
@@ -124,31 +135,32 @@ export class DesignEngine {
     const want = transferOptionsOf(next.session);
     const serves = (t: { model: LoadedModel; options: TransferOptions } | null) => t !== null && t.model === next.model && transferCovers(t.options, want);
 
-    if (serves(this.transfer) && this.design) {
+    // Unless the transfer on its way serves this state too, fetch the one it needs, and paint on a
+    // preview meanwhile: the previous transfer of this model, else the unshadowed one.
+    let fresh = false;
+    if (!serves(this.transfer) && !(this.pending && serves(this.pending))) {
+      this.pending?.abort.abort();
+      if (!this.design) fresh = this.startPreview(next, want.bands);
+      const abort = new AbortController();
+      const done = this.fetchTransfer(next.model, want, abort);
+      this.pending = { model: next.model, options: want, abort, done };
+    }
+    if (this.design) {
       this.design.setAlbedo(next.session.material.albedo);
-      if (!previous || previous.session.strokes !== next.session.strokes) this.setDesignStrokes(next.session.strokes);
-      if (options.solve) this.solve();
+      if (fresh || !previous || previous.session.strokes !== next.session.strokes) this.setDesignStrokes(next.session.strokes);
+      if (options.solve || fresh) this.solve();
       else {
         // Deferred mode: a rotation is shown at once (it needs no solve); other changes wait.
         if (!previous || previous.session.rotation !== next.session.rotation) this.showRotation(next.session.rotation);
         if (!previous || !onlyRotationDiffers(previous.session, next.session)) this.markStale();
       }
-      return;
     }
-    // The transfer on its way serves this state too: it will build the design from the latest state.
-    if (this.pending && serves(this.pending)) return this.pending.done;
-    this.pending?.abort.abort();
-    if (!this.transfer) this.showPreview(next.model.mesh, want.bands, next.session.rotation);
-    this.setDesign(null);
-    const abort = new AbortController();
-    const done = this.fetchTransfer(next.model, want, abort);
-    this.pending = { model: next.model, options: want, abort, done };
-    return done;
+    return this.pending?.done;
   }
 
   private async fetchTransfer(model: LoadedModel, want: TransferOptions, abort: AbortController): Promise<void> {
     const name = model.ref.replace(/^builtin:/, '');
-    this.status.show(`Computing light transport for ${name} (${want.samples} samples, ${want.shadows ? 'with' : 'no'} shadows)… painting starts when it is ready.`, 'busy');
+    this.status.show(`Computing light transport for ${name} (${want.samples} samples, ${want.shadows ? 'with' : 'no'} shadows)… paint away: the light is refined when it is ready.`, 'busy');
     const task = this.status.begin(() => abort.abort());
     const started = performance.now();
     const superseded = () => this.pending?.abort !== abort;
@@ -160,15 +172,16 @@ export class DesignEngine {
       this.transfer = { model, options: want };
       this.viewport.material.setTransfer(transfer, want.bands, model.mesh.positions.length / 3);
       const design = new DiffuseDesign(model.mesh, transfer, want.bands, state.session.material.albedo);
-      this.setDesign(design);
-      this.setDesignStrokes(state.session.strokes);
+      // The preview design's strokes, a stroke being painted included, carry over.
+      design.setStrokes(this.visible);
+      this.setDesign(design, this.transfer);
       const seconds = ((performance.now() - started) / 1000).toFixed(1);
       this.status.show(source === 'computed' ? `Light transport ready (${seconds} s). Paint on the model.` : 'Ready. Paint on the model.');
       this.solve();
     } catch (error) {
       if (superseded()) return;
       this.pending = null;
-      if ((error as Error).name === 'AbortError') this.status.show('Light transport cancelled. Painting needs it: press Solve to compute it again.');
+      if ((error as Error).name === 'AbortError') this.status.show(`Light transport cancelled: painting goes on under ${this.design ? 'the preview light transport' : 'no light'}; press Solve to compute it again.`);
       else this.status.error(`Light transport failed: ${(error as Error).message}`);
     } finally {
       task.end();
@@ -328,14 +341,19 @@ export class DesignEngine {
     this.specular.setStrokes(this.visible);
   }
 
-  private setDesign(design: DiffuseDesign | null): void {
+  private setDesign(design: DiffuseDesign | null, transfer: { model: LoadedModel; options: TransferOptions } | null = null): void {
     const was = this.design !== null;
     this.design = design;
+    this.designTransfer = design ? transfer : null;
     if (was !== (design !== null)) this.onReadyChanged?.(design !== null);
   }
 
-  /** The model under the current lighting with exact unshadowed transfer, until the real one comes. */
-  private showPreview(mesh: TriangleMesh, bands: number, rotation: Quaternion): void {
+  /**
+   * A design on the exact unshadowed transfer of `next`'s model, shown and painted on until the
+   * computed transfer comes; returns false when the GPU cannot hold it (the computed one will say so too).
+   */
+  private startPreview(next: DesignState, bands: number): boolean {
+    const { mesh } = next.model;
     const n = bands * bands;
     const count = mesh.positions.length / 3;
     const transfer = new Float32Array(count * n);
@@ -344,11 +362,11 @@ export class DesignEngine {
     try {
       this.viewport.material.setTransfer(transfer, bands, count);
     } catch (error) {
-      this.status.error((error as Error).message); // too big for this GPU: the real transfer will say so too
-      return;
+      this.status.error((error as Error).message);
+      return false;
     }
-    this.lighting = rotated(this.frameLighting, rotation);
-    this.showLighting();
+    this.setDesign(new DiffuseDesign(mesh, transfer, bands, next.session.material.albedo));
+    return true;
   }
 }
 
