@@ -1,4 +1,4 @@
-// The command line (CONTRACT.md), run as a separate process exactly as users run it:
+// The command line (docs/contract.md), run as a separate process exactly as users run it:
 // `solve` writes five files whose numbers match solving in-process, `shade` matches
 // radiance.json, and bad input exits 2 with one line on stderr naming the file.
 

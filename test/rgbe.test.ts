@@ -94,7 +94,7 @@ function expectWithinBound(decoded: ArrayLike<number>, source: ArrayLike<number>
 }
 
 describe('encodeRGBE', () => {
-  it('writes the CONVENTIONS.md header and known pixel bytes', () => {
+  it('writes the docs/conventions.md header and known pixel bytes', () => {
     const bytes = encodeRGBE(2, 1, Float32Array.of(0.75, 0.38, 0.01, -1, NaN, 2));
     const header = '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n';
     expect(new TextDecoder().decode(bytes.subarray(0, header.length))).toBe(header);

@@ -1,4 +1,4 @@
-// Session files (CONTRACT.md): parse/serialize round trips, defaults, unknown fields kept at every
+// Session files (docs/contract.md): parse/serialize round trips, defaults, unknown fields kept at every
 // level, and one SessionError per kind of bad field naming the file and the field path.
 
 import { describe, expect, it } from 'vitest';
@@ -40,7 +40,7 @@ function sessionError(json: unknown): SessionError {
 }
 
 describe('parseSession', () => {
-  it('reads the CONTRACT.md example field by field', () => {
+  it('reads the docs/contract.md example field by field', () => {
     const s = parseSession(CONTRACT_EXAMPLE, FILE);
     expect(s.mesh).toBe('bunny.obj');
     expect(s.material).toEqual({ albedo: [0.8, 0.8, 0.8], specular: [0.5, 0.5, 0.5], shininess: 20 });
@@ -55,7 +55,7 @@ describe('parseSession', () => {
     expect(s.extra).toBeUndefined();
   });
 
-  it('fills every missing optional field with the CONTRACT.md defaults', () => {
+  it('fills every missing optional field with the docs/contract.md defaults', () => {
     expect(parseSession(JSON.stringify(HEAD), FILE)).toStrictEqual(defaultSession('m.obj'));
     const partial = parseSession(JSON.stringify({ ...HEAD, material: { shininess: 50 }, transfer: { samples: 16 }, solver: { bands: 5 } }), FILE);
     const d = defaultSession('m.obj');
@@ -160,7 +160,7 @@ describe('bad fields → SessionError naming the file and field', () => {
   const stroke = (over: Partial<Record<keyof Stroke, unknown>>) => ({ id: 'a', kind: 'diffuse', color: [1, 1, 1], vertices: [0], ...over });
   const noForm = { id: 'a', kind: 'diffuse', color: [1, 1, 1] };
 
-  it('a colour with two numbers gives the message CONTRACT.md tests rely on', () => {
+  it('a colour with two numbers gives the message docs/contract.md tests rely on', () => {
     expect(sessionError({ ...HEAD, strokes: [stroke({ color: [1, 1] })] }).message).toBe('s.ibsession.json: strokes[0].color: expected 3 numbers, got 2');
   });
 

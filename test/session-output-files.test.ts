@@ -1,4 +1,4 @@
-// The JSON files of `solve` and `shade` (CONTRACT.md): shapes, exact float32 round trips of the
+// The JSON files of `solve` and `shade` (docs/contract.md): shapes, exact float32 round trips of the
 // radiance lists, and the readers' validation.
 
 import { describe, expect, it } from 'vitest';
@@ -8,7 +8,7 @@ import {
 } from '../src/core/formats/outputFiles.ts';
 
 describe('lighting.json', () => {
-  it('has CONTRACT.md\'s shape and reads back exactly', () => {
+  it('has docs/contract.md\'s shape and reads back exactly', () => {
     const coefficients = Float64Array.from({ length: 27 }, (_, k) => Math.sin(k + 1) * 3.5);
     const file = lightingFile({ bands: 3, coefficients });
     expect(file.format).toBe('illumination-brush-lighting');

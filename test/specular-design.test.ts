@@ -269,7 +269,7 @@ describe('where the light goes', () => {
   });
 });
 
-describe('rotations (CONTRACT.md: strokes count in the frame they were painted in)', () => {
+describe('rotations (docs/contract.md: strokes count in the frame they were painted in)', () => {
   const material: SpecularMaterial = { model: 'ggx', roughness: 0.4, specular: [0.6, 0.6, 0.6] };
   const qs = quaternion([0, 1, 0], 0.7);
   const half = lobeHalfMaxAngle(material);

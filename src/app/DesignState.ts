@@ -1,4 +1,4 @@
-// What undo/redo and autosave hold: the session (CONTRACT.md's design) plus the model it is
+// What undo/redo and autosave hold: the session (docs/contract.md's design) plus the model it is
 // painted on. States are immutable: an edit makes a new state sharing what did not change.
 
 import type { Session, Stroke } from '../core/formats/Session.ts';

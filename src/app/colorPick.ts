@@ -1,4 +1,4 @@
-// Colours between the screen and the design (CONVENTIONS.md "Colour and radiance"): the display
+// Colours between the screen and the design (docs/conventions.md "Colour and radiance"): the display
 // transform is ×2^exposure, no tone map, then the sRGB transfer function (IEC 61966-2-1). A picked
 // colour becomes a target radiance by inverting it, so what the artist picks is what the artist
 // sees after the solve. The viewport's shader (src/render/displayTransform.glsl.ts) is the GPU twin.

@@ -1,6 +1,6 @@
 // The view a specular stroke was painted from (paper §3.1: "whenever a user clicks on a specular
 // stroke, our system automatically recovers the viewpoint from where it was painted"). The eye is
-// the stroke's own `eye` (CONTRACT.md, model coordinates — the viewport draws the model untransformed,
+// the stroke's own `eye` (docs/contract.md, model coordinates — the viewport draws the model untransformed,
 // so these are also world coordinates); what else the camera needs is kept in the stroke's
 // `extra.ui.view` = { target, up, fov } (the session format keeps unknown fields). A stroke from a
 // file with an eye but no `ui.view` is restored looking from its eye at a given fallback target.

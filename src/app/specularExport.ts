@@ -1,4 +1,4 @@
-// The environment and the specular cube as files, from the app (CONTRACT.md's outputs, made as
+// The environment and the specular cube as files, from the app (docs/contract.md's outputs, made as
 // the command line makes them, src/cli/solveCommand.ts): environment.hdr = the diffuse SH image
 // plus the specular cube as a lat-long image (session rotation applied), pixel by pixel;
 // diffuse.hdr and specular.hdr the two parts; lighting.json the SH coefficients. The specular cube

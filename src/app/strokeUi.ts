@@ -1,4 +1,4 @@
-// What the app keeps on a stroke beyond CONTRACT.md's fields, in the stroke's `extra.ui` (the
+// What the app keeps on a stroke beyond docs/contract.md's fields, in the stroke's `extra.ui` (the
 // session format keeps unknown fields, so a saved and reopened session has them again):
 //   hex, intensity, exposure — the picked colour it was painted with (colorPick.ts: the target
 //                              radiance is targetRadianceFromPick(hex, exposure, intensity));

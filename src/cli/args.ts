@@ -1,4 +1,4 @@
-// Argument parsing for exactly the commands of CONTRACT.md. Values may follow their option
+// Argument parsing for exactly the commands of docs/contract.md. Values may follow their option
 // ("--out DIR") or be attached ("--out=DIR"); a value may start with "-" (e.g. "--eye -1,2,3").
 
 import { CliError } from './CliError.ts';

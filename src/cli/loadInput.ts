@@ -57,7 +57,7 @@ export async function loadDesignInput(sessionPath: string): Promise<DesignInput>
       throw err;
     }
   } else {
-    // Relative to the session file (CONTRACT.md); shown as the user would type it from here.
+    // Relative to the session file (docs/contract.md); shown as the user would type it from here.
     const meshPath = isAbsolute(session.mesh) ? session.mesh : join(dirname(sessionPath), session.mesh);
     const meshBytes = await readInputFile(meshPath, `${sessionPath}: mesh "${meshPath}"`);
     const meshDir = dirname(resolve(meshPath));

@@ -1,4 +1,4 @@
-// Progress of long steps on stderr (CONTRACT.md): rewritten in place on a terminal, a few
+// Progress of long steps on stderr (docs/contract.md): rewritten in place on a terminal, a few
 // plain lines otherwise (logs, test harnesses).
 
 export interface Progress {

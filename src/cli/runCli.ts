@@ -1,4 +1,4 @@
-// Runs one command line and maps failures to CONTRACT.md's exit status — 2 with one line on
+// Runs one command line and maps failures to docs/contract.md's exit status — 2 with one line on
 // stderr for bad input, 1 for anything else. Separate from main.ts so tests can call it.
 
 import { parseArgs } from './args.ts';

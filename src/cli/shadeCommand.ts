@@ -1,4 +1,4 @@
-// `illumbrush shade SESSION --eye X,Y,Z --out FILE.json` (CONTRACT.md): each vertex's total
+// `illumbrush shade SESSION --eye X,Y,Z --out FILE.json` (docs/contract.md): each vertex's total
 // outgoing radiance towards the eye — the diffuse radiance (view-independent) plus the specular
 // radiance reflected towards the eye from the designed cube map, as the viewport shades it
 // (src/core/specular/specularShading.ts).

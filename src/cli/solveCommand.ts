@@ -1,4 +1,4 @@
-// `illumbrush solve SESSION --out DIR [--width W]` (CONTRACT.md). specular.hdr is the specular
+// `illumbrush solve SESSION --out DIR [--width W]` (docs/contract.md). specular.hdr is the specular
 // cube map as a lat-long image with the session rotation applied (L′(ω) = L(R⁻¹ω), the lookup
 // direction rotated); environment.hdr is the diffuse SH image plus it, pixel by pixel.
 

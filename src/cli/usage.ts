@@ -1,4 +1,4 @@
-// The command line's help text (CONTRACT.md, "Command line").
+// The command line's help text (docs/contract.md, "Command line").
 
 export const USAGE = `Usage:
   illumbrush solve SESSION --out DIR [--width W]

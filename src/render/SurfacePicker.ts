@@ -1,6 +1,6 @@
 // Screen point → surface point, with three-mesh-bvh. The BVH is built `indirect`, so it leaves the
 // geometry's index alone and reports `faceIndex` as the triangle's index in file order (the
-// SurfacePoint.face of CONTRACT.md); the barycentric weights follow from the hit point.
+// SurfacePoint.face of docs/contract.md); the barycentric weights follow from the hit point.
 
 import { DoubleSide, Raycaster, Triangle, Vector2, Vector3, type BufferGeometry, type Camera } from 'three';
 import { MeshBVH } from 'three-mesh-bvh';

@@ -1,4 +1,4 @@
-// The display transform of CONVENTIONS.md on the GPU: ×2^exposure, no tone map, sRGB transfer
+// The display transform of docs/conventions.md on the GPU: ×2^exposure, no tone map, sRGB transfer
 // function. Constants come from src/app/colorPick.ts, whose CPU twin the tests check. The render
 // target is linear and three.js adds no conversion of its own (ShaderMaterial without
 // <colorspace_fragment>, renderer.outputColorSpace = LinearSRGBColorSpace), so it is applied once.

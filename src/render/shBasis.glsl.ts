@@ -1,4 +1,4 @@
-// GLSL for the real SH basis of CONVENTIONS.md, generated as straight-line code that repeats,
+// GLSL for the real SH basis of docs/conventions.md, generated as straight-line code that repeats,
 // step for step, the recurrence `evalSH` (src/core/sh/basis.ts) runs on the CPU (Sloan, JCGT 2013):
 //   Yₗᵐ = √2 Kₗᵐ Re((x+iy)^m) P̂ₗᵐ(z),  Yₗ⁻ᵐ = √2 Kₗᵐ Im((x+iy)^m) P̂ₗᵐ(z),  Yₗ⁰ = Kₗ⁰ P̂ₗ⁰(z),
 //   P̂ₘᵐ = (2m − 1)!!,  P̂ₘ₊₁ᵐ = (2m + 1) z P̂ₘᵐ,  P̂ₗᵐ = ((2l − 1) z P̂ₗ₋₁ᵐ − (l + m − 1) P̂ₗ₋₂ᵐ) / (l − m).
@@ -9,7 +9,7 @@ import { MAX_SH_BANDS } from '../core/sh/basis.ts';
 import { glslFloat } from './glslFloat.ts';
 
 /**
- * Kₗᵐ = √((2l+1)/(4π) · (l−m)!/(l+m)!), times √2 for m > 0: the normalisation of CONVENTIONS.md
+ * Kₗᵐ = √((2l+1)/(4π) · (l−m)!/(l+m)!), times √2 for m > 0: the normalisation of docs/conventions.md
  * (basis.ts keeps its own table private; the test above pins the two together).
  */
 export function shNormalisation(l: number, m: number): number {

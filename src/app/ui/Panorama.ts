@@ -1,4 +1,4 @@
-// The lighting as a lat-long panorama (CONVENTIONS.md layout: row 0 looks at +Y, the centre column
+// The lighting as a lat-long panorama (docs/conventions.md layout: row 0 looks at +Y, the centre column
 // at +X) in a 2D canvas of the panel, drawn with shToLatLong and the display transform.
 
 import { shToLatLong } from '../../core/sh/latlong.ts';

@@ -2,7 +2,7 @@
 // lighting (paper §4.1). The app and the command line both drive this one class, so what the
 // viewport shows and what `illumbrush solve` writes are the same numbers.
 //
-// Frames (CONTRACT.md): the solve finds C, the lighting in the design's own frame; what is shown
+// Frames (docs/contract.md): the solve finds C, the lighting in the design's own frame; what is shown
 // and exported is the session rotation applied to it, R(q) C. A stroke painted while the rotation
 // was q_s saw R(q_s) C, so its rows constrain T · M(q_s) C, i.e. the row (M(q_s))ᵀ T.
 

@@ -1,4 +1,4 @@
-// Rotating designed lighting: L′(ω) = L(R⁻¹ω) (CONVENTIONS.md), by the Ivanic–Ruedenberg
+// Rotating designed lighting: L′(ω) = L(R⁻¹ω) (docs/conventions.md), by the Ivanic–Ruedenberg
 // recursion (src/core/rotation/shRotation.ts; the quadrature projection is its test oracle).
 
 import type { Quaternion } from '../formats/Session.ts';

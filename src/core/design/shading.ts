@@ -4,7 +4,7 @@ import { evalSH } from '../sh/basis.ts';
 import { cosineLobeBandFactors } from '../sh/cosineLobe.ts';
 
 /**
- * Each vertex's diffuse outgoing radiance, albedo ⊙ Σᵢ Tᵢ cᵢ (CONVENTIONS.md), V·3 floats.
+ * Each vertex's diffuse outgoing radiance, albedo ⊙ Σᵢ Tᵢ cᵢ (docs/conventions.md), V·3 floats.
  * Lighting with more bands than the transfer is truncated to the transfer's bands.
  */
 export function diffuseRadiance(transfer: Float32Array, transferBands: number, lighting: DesignLighting, albedo: Vec3): Float32Array {

@@ -1,5 +1,5 @@
-// The design as CONTRACT.md's session file describes it, once parsed and validated.
-// Colours are linear RGB target radiance (CONVENTIONS.md); vectors are plain tuples.
+// The design as docs/contract.md's session file describes it, once parsed and validated.
+// Colours are linear RGB target radiance (docs/conventions.md); vectors are plain tuples.
 
 export type Vec3 = [number, number, number];
 export type Quaternion = [number, number, number, number]; // [x, y, z, w], three.js order

@@ -1,4 +1,4 @@
-// OpenEXR writer: single-part scanline images, channels B, G, R (linear RGB, CONVENTIONS.md),
+// OpenEXR writer: single-part scanline images, channels B, G, R (linear RGB, docs/conventions.md),
 // half or float, uncompressed or ZIP (16 scanlines a block). Layout after the OpenEXR file
 // format document ("The OpenEXR File Layout", openexr.com): magic 0x762f3101, version 2, a
 // header of attributes (name, type, size, value) ending in a 0 byte, a table of one 64-bit file

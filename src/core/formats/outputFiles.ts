@@ -1,4 +1,4 @@
-// The JSON files `solve` and `shade` write (CONTRACT.md), as JSON-ready objects, and readers
+// The JSON files `solve` and `shade` write (docs/contract.md), as JSON-ready objects, and readers
 // that validate them (used by tests and by the app to load a saved lighting).
 // Per-vertex radiance is float32 in memory; it is written with the shortest decimal that reads
 // back as the same float32, so files stay about half the size of full doubles and lose nothing.
@@ -33,7 +33,7 @@ export interface ShadingFile {
   radiance: number[];
 }
 
-/** A lighting/radiance/shading file that does not have the shape CONTRACT.md gives it. */
+/** A lighting/radiance/shading file that does not have the shape docs/contract.md gives it. */
 export class OutputFileError extends Error {
   constructor(readonly fileName: string, readonly reason: string) {
     super(`${fileName}: ${reason}`);

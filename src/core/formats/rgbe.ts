@@ -1,4 +1,4 @@
-// Radiance HDR (RGBE) images, as CONVENTIONS.md fixes them: `#?RADIANCE`,
+// Radiance HDR (RGBE) images, as docs/conventions.md fixes them: `#?RADIANCE`,
 // `FORMAT=32-bit_rle_rgbe`, a blank line, `-Y H +X W`, rows top to bottom.
 //
 // Pixel encoding (G. Ward, "Real Pixels", Graphics Gems II, 1991; rgbe.c by B. Walter): the three

@@ -1,4 +1,4 @@
-// The session file (`*.ibsession.json`) of CONTRACT.md: parsing with validation of every field,
+// The session file (`*.ibsession.json`) of docs/contract.md: parsing with validation of every field,
 // defaults for missing optional fields, unknown fields kept (in `extra`) and written back.
 // Errors are SessionErrors naming the file and the field path, e.g.
 //   "s.ibsession.json: strokes[0].color: expected 3 numbers, got 2".
@@ -235,7 +235,7 @@ export function parseSession(text: string, fileName: string): Session {
   return session;
 }
 
-/** Known fields first (in CONTRACT.md's order), then the unknown ones kept from loading. */
+/** Known fields first (in docs/contract.md's order), then the unknown ones kept from loading. */
 function withExtra(known: JsonObject, extra: Record<string, unknown> | undefined): JsonObject {
   if (extra) for (const [k, v] of Object.entries(extra)) if (!(k in known)) known[k] = v;
   return known;

@@ -1,4 +1,4 @@
-// Models bundled with the project, named in session files as "builtin:NAME" (CONTRACT.md).
+// Models bundled with the project, named in session files as "builtin:NAME" (docs/contract.md).
 // `bunny` is the Stanford bunny of the `bunny` npm package (1,839 vertices, closed), made
 // smoother by one step of Loop subdivision: 7,350 vertices, 14,696 triangles, +Y up, about
 // 9.7 units tall. The package is CommonJS; its default import is module.exports under both

@@ -1,5 +1,5 @@
 // The last step every loader shares: check what the file gave and build the TriangleMesh.
-// Vertices stay in file order (CONVENTIONS.md) — nothing here drops, merges or reorders them.
+// Vertices stay in file order (docs/conventions.md) — nothing here drops, merges or reorders them.
 
 import { computeVertexNormals, type TriangleMesh } from './TriangleMesh.ts';
 import { MeshError } from './MeshError.ts';

@@ -1,5 +1,5 @@
 // Wavefront OBJ, positions and faces only. three.js's OBJLoader de-indexes faces into a
-// triangle soup, which breaks CONVENTIONS.md's "vertex i is the i-th v line", so this reads the
+// triangle soup, which breaks docs/conventions.md's "vertex i is the i-th v line", so this reads the
 // indices itself: every `v` line is a vertex (used or not), polygons are fanned into triangles.
 
 import { computeVertexNormals, type TriangleMesh } from './TriangleMesh.ts';

@@ -1,4 +1,4 @@
-// STL, ASCII and binary. STL stores every triangle's corners separately; CONVENTIONS.md makes
+// STL, ASCII and binary. STL stores every triangle's corners separately; docs/conventions.md makes
 // vertex i the i-th distinct position after exact welding, in order of first occurrence, so the
 // same surface read from ASCII or binary STL gives the same vertices. Positions are compared as
 // float32 (what binary STL stores), so ASCII decimals weld exactly as their binary twins would.

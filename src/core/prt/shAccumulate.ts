@@ -1,5 +1,5 @@
 // Σₖ Yᵢ(ωₖ) over a batch of unit directions, for every i < bands², in the basis of
-// CONVENTIONS.md — the projection step of the transfer estimator.
+// docs/conventions.md — the projection step of the transfer estimator.
 //
 // Same recurrences as core/sh/basis.ts evalSH (Sloan, "Efficient spherical harmonic evaluation",
 // JCGT 2013): Yₗᵐ = Kₗᵐ·P̂ₗᵐ(z)·Re/Im((x + iy)^m) with the polynomial P̂ₗᵐ = Pₗᵐ(cos θ)/sinᵐθ,

@@ -1,6 +1,6 @@
 // Unit quaternions as [x, y, z, w] tuples, in three.js's convention: q rotates a vector by
 // v ↦ q v q*, and a product a·b applies b first, then a (three.js `a.multiply(b)`).
-// The lighting rotation of a session is such a quaternion (CONVENTIONS.md: L′(ω) = L(R⁻¹ω)).
+// The lighting rotation of a session is such a quaternion (docs/conventions.md: L′(ω) = L(R⁻¹ω)).
 //
 // Euler angles for the numeric fields: yaw about +Y (up), pitch about +X, roll about +Z,
 // intrinsic Y-X-Z, i.e. R = Ry(yaw) · Rx(pitch) · Rz(roll) — three.js `Euler(pitch, yaw, roll, 'YXZ')`.

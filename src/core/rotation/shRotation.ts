@@ -3,10 +3,10 @@
 // J. Phys. Chem. 100 (1996) 6342–6347, with the Additions and Corrections, J. Phys. Chem. A 102
 // (1998) 9099–9100 (the one used by the paper's reference, Choi et al. 1999).
 //
-// Frame. Rotating the environment gives L′(ω) = L(R⁻¹ω) (CONVENTIONS.md); with L = Σ cⱼ Yⱼ the
+// Frame. Rotating the environment gives L′(ω) = L(R⁻¹ω) (docs/conventions.md); with L = Σ cⱼ Yⱼ the
 // rotated coefficients are c′ = M c, M block-diagonal by band, Mᵢⱼ = ∫ Yᵢ(ω) Yⱼ(R⁻¹ω) dω.
 //
-// Basis. CONVENTIONS.md's real SH (no Condon–Shortley phase, i = l² + l + m) is the basis the
+// Basis. docs/conventions.md's real SH (no Condon–Shortley phase, i = l² + l + m) is the basis the
 // recursion is written for: Yₗᵐ for m > 0 ∝ cos(mφ), m < 0 ∝ sin(|m|φ), all with positive
 // normalisation, so band 1 is (Y₁₋₁, Y₁₀, Y₁₁) = √(3/4π)·(y, z, x). For band 1, with ∫ ωₐω_b dω =
 // (4π/3) δₐ_b, Mᵢⱼ = (P R Pᵀ)ᵢⱼ where P picks rows (y, z, x) — the recursion's seed

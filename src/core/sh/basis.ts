@@ -1,4 +1,4 @@
-// Real orthonormal spherical harmonics in the basis fixed by CONVENTIONS.md:
+// Real orthonormal spherical harmonics in the basis fixed by docs/conventions.md:
 // flat index i = l² + l + m, θ from +z, φ = atan2(y, x), no Condon–Shortley phase.
 //
 // Evaluation follows Sloan, "Efficient Spherical Harmonic Evaluation" (JCGT 2013): with

@@ -1,4 +1,4 @@
-// Lat-long (equirectangular) images and SH, in the layout of CONVENTIONS.md:
+// Lat-long (equirectangular) images and SH, in the layout of docs/conventions.md:
 // width = 2·height, row 0 looks at +Y, pixel (i, j) looks along
 // θ = π(j + ½)/H from +Y, φ = 2π((i + ½)/W − ½), d = (sin θ cos φ, cos θ, sin θ sin φ).
 

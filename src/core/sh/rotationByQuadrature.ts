@@ -1,5 +1,5 @@
 // SH rotation by brute-force projection — the reference the fast recursive rotation is tested
-// against. Rotating the environment, L′(ω) = L(R⁻¹ω) (CONVENTIONS.md), maps each band onto
+// against. Rotating the environment, L′(ω) = L(R⁻¹ω) (docs/conventions.md), maps each band onto
 // itself, so with L = Σⱼ cⱼ Yⱼ the rotated coefficients are
 //   c′ᵢ = ∫ Yᵢ(ω) L(R⁻¹ω) dω = Σⱼ Mᵢⱼ cⱼ,   Mᵢⱼ = ∫ Yᵢ(ω) Yⱼ(R⁻¹ω) dω.
 // The integrand is a polynomial of degree ≤ 2(bands − 1) in ω, so sphereQuadrature(bands) (exact
