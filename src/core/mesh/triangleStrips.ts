@@ -6,7 +6,7 @@
 // (v[k], v[k+1], v[k+2]) for even k, (v[k+1], v[k], v[k+2]) for odd k. Swapping the first two corners of every other triangle gives
 // every triangle of a strip the orientation of its first one, so a strip that starts
 // counter-clockwise seen from outside stays counter-clockwise — the winding computeVertexNormals
-// turns into outward normals (right-handed, CONVENTIONS.md). Triangles with a repeated index are
+// turns into outward normals (right-handed, docs/conventions.md). Triangles with a repeated index are
 // dropped (strip writers repeat vertices to turn corners and to join strips); they still count for
 // the parity, so the triangles after them keep the orientation they were written with.
 
