@@ -6,6 +6,7 @@ import { parseMesh, MESH_EXTENSIONS } from '../core/mesh/parseMesh.ts';
 import { MeshError } from '../core/mesh/MeshError.ts';
 import type { LoadedModel } from './DesignState.ts';
 import type { StoredModel } from './autosave.ts';
+import { sameOriginUrl } from './sameOriginUrl.ts';
 
 /** Width of the exported environment.hdr (height is half). */
 export const EXPORT_WIDTH = 1024;
@@ -59,12 +60,15 @@ async function fetchBytes(url: URL): Promise<Uint8Array> {
   return new Uint8Array(await response.arrayBuffer());
 }
 
-/** A model served at `url` (relative resources fetched next to it); `ref` is what the session names. */
+/**
+ * A model served at `url` (relative resources fetched next to it, never from another origin);
+ * `ref` is what the session names.
+ */
 export async function modelFromUrl(url: URL, ref: string): Promise<LoadedModel> {
   const bytes = await fetchBytes(url);
   const files: StoredModel['files'] = [{ name: baseName(url.pathname), bytes }];
   const mesh = await parseMesh(bytes, baseName(url.pathname), async (uri) => {
-    const resource = await fetchBytes(new URL(uri, url));
+    const resource = await fetchBytes(sameOriginUrl(uri, url, url.origin, `${baseName(url.pathname)}: its file ${uri}`));
     files.push({ name: baseName(uri), bytes: resource });
     return resource;
   });

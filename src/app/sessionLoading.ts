@@ -8,6 +8,7 @@ import { builtinMesh } from '../core/mesh/builtinMeshes.ts';
 import type { DesignState, LoadedModel } from './DesignState.ts';
 import { loadModel, loadSessionText } from './autosave.ts';
 import { baseName, modelFromStored, modelFromUrl } from './files.ts';
+import { sameOriginUrl } from './sameOriginUrl.ts';
 
 export const BUILTIN_PREFIX = 'builtin:';
 export const DEFAULT_MODEL_REF = 'builtin:bunny';
@@ -40,14 +41,19 @@ export function defaultState(samples: number): DesignState {
   return { model: builtinModel(DEFAULT_MODEL_REF), session };
 }
 
-/** `?session=URL`: the session and its model, fetched from the same origin. */
-export async function stateFromSessionUrl(url: URL): Promise<DesignState> {
+/**
+ * `?session=URL`: the session and its model, fetched from the page's own origin; a URL on another
+ * origin, or a session whose model is on one, is refused before anything is fetched.
+ */
+export async function stateFromSessionUrl(url: URL, origin: string = location.origin): Promise<DesignState> {
+  sameOriginUrl(url.href, url, origin, 'it');
   const response = await fetch(url);
   if (!response.ok) throw new Error(`${url.pathname}: HTTP ${response.status} ${response.statusText}`);
   const fileName = baseName(url.pathname);
   const session = parseSession(await response.text(), fileName);
-  const model = session.mesh.startsWith(BUILTIN_PREFIX) ? builtinModel(session.mesh) : await modelFromUrl(new URL(session.mesh, url), session.mesh);
-  return sessionOn(session, model, fileName);
+  if (session.mesh.startsWith(BUILTIN_PREFIX)) return sessionOn(session, builtinModel(session.mesh), fileName);
+  const meshUrl = sameOriginUrl(session.mesh, url, origin, `${fileName}: its model ${session.mesh}`);
+  return sessionOn(session, await modelFromUrl(meshUrl, session.mesh), fileName);
 }
 
 export type Restored =
