@@ -1,14 +1,49 @@
 #!/usr/bin/env node
-// Serves the built app (dist/) on http://127.0.0.1:${PORT}/ with node:http only (`npm start`
-// builds first). Prints the address on stdout once listening; the e2e set-up waits for that line.
+// Serves the built app (dist/, or IB_DIST_ROOT) on http://127.0.0.1:${PORT}/ with node:http only
+// (`npm start` builds first). Prints the address on stdout once listening (PORT=0 picks a free
+// port and prints it); the e2e set-up waits for that line.
+//
+// Locked down: every response carries a Content-Security-Policy that lets the page load code, data
+// and workers from this origin only, and a request is answered only with a file under the root.
+// A path is refused (403) when, once percent-decoded, it still holds a `%` (double encoding), a
+// backslash, a NUL, or a `.`/`..` segment, rather than being normalised: no spelling of "parent
+// directory" gets as far as the file system, and symbolic links that lead out of the root are
+// refused too.
 import { createServer } from 'node:http';
-import { readFile, stat } from 'node:fs/promises';
-import { extname, join, normalize, resolve, sep } from 'node:path';
+import { readFile, realpath, stat } from 'node:fs/promises';
+import { extname, join, resolve, sep } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-const root = resolve(fileURLToPath(new URL('../dist/', import.meta.url)));
+const root = resolve(process.env.IB_DIST_ROOT ?? fileURLToPath(new URL('../dist/', import.meta.url)));
 const port = Number(process.env.PORT ?? 5173);
 const host = '127.0.0.1';
+
+// What the app needs and no more: its own scripts, module workers (transfer precomputation) and
+// styles; fetches of same-origin sessions and models; the `data:,` favicon in index.html. The
+// app's inline styling is done through element.style (CSSOM), which style-src does not govern, and
+// nothing evaluates strings as code or instantiates WebAssembly.
+const CONTENT_SECURITY_POLICY = [
+  "default-src 'self'",
+  "script-src 'self'",
+  "worker-src 'self'",
+  "connect-src 'self'",
+  "img-src 'self' data:",
+  "style-src 'self'",
+  "font-src 'self'",
+  "object-src 'none'",
+  "base-uri 'none'",
+  "form-action 'none'",
+  "frame-ancestors 'none'",
+].join('; ');
+
+const SECURITY_HEADERS = {
+  'Content-Security-Policy': CONTENT_SECURITY_POLICY,
+  'X-Content-Type-Options': 'nosniff',
+  'Referrer-Policy': 'no-referrer',
+  'Cross-Origin-Opener-Policy': 'same-origin',
+  'Cross-Origin-Resource-Policy': 'same-origin',
+  'X-Frame-Options': 'DENY',
+};
 
 const MIME = {
   '.html': 'text/html; charset=utf-8',
@@ -32,40 +67,60 @@ const MIME = {
   '.txt': 'text/plain; charset=utf-8',
 };
 
-/** Maps a URL path to a file under root, or null when it would leave root. */
-function fileFor(urlPath) {
-  let decoded;
+/** The file path under root that a request target names, or null when it is refused. */
+function fileFor(target) {
+  if (!target.startsWith('/')) return null; // absolute-form or relative targets: not ours to serve
+  const rawPath = target.split(/[?#]/, 1)[0];
+  let path;
   try {
-    decoded = decodeURIComponent(urlPath.split('?')[0].split('#')[0]);
+    path = decodeURIComponent(rawPath);
   } catch {
-    return null;
+    return null; // malformed escapes, overlong UTF-8
   }
-  const path = normalize(join(root, decoded));
-  if (path !== root && !path.startsWith(root + sep)) return null;
-  return path;
+  if (/[%\\\0]/.test(path)) return null;
+  const segments = path.split('/').slice(1);
+  if (segments.some((s) => s === '.' || s === '..')) return null;
+  const file = resolve(root, ...segments.filter((s) => s !== ''));
+  return file === root || file.startsWith(root + sep) ? file : null;
+}
+
+/** Whether `file`, after following links, still lies under root. */
+async function insideRoot(file) {
+  const [real, realRoot] = await Promise.all([realpath(file), realpath(root)]);
+  return real === realRoot || real.startsWith(realRoot + sep);
+}
+
+function refuse(res, status, text) {
+  res.writeHead(status, { ...SECURITY_HEADERS, 'Content-Type': 'text/plain; charset=utf-8', 'Content-Length': Buffer.byteLength(text) });
+  res.end(text);
 }
 
 const server = createServer(async (req, res) => {
   if (req.method !== 'GET' && req.method !== 'HEAD') {
-    res.writeHead(405, { Allow: 'GET, HEAD' }).end();
+    res.writeHead(405, { ...SECURITY_HEADERS, Allow: 'GET, HEAD' }).end();
     return;
   }
-  let path = fileFor(req.url ?? '/');
+  let path = fileFor(req.url ?? '');
   if (!path) {
-    res.writeHead(403).end('forbidden');
+    refuse(res, 403, 'forbidden\n');
     return;
   }
   try {
     if ((await stat(path)).isDirectory()) path = join(path, 'index.html');
+    if (!(await insideRoot(path))) {
+      refuse(res, 403, 'forbidden\n');
+      return;
+    }
     const body = await readFile(path);
     res.writeHead(200, {
+      ...SECURITY_HEADERS,
       'Content-Type': MIME[extname(path).toLowerCase()] ?? 'application/octet-stream',
       'Content-Length': body.length,
       'Cache-Control': 'no-cache',
     });
     res.end(req.method === 'HEAD' ? undefined : body);
   } catch {
-    res.writeHead(404, { 'Content-Type': 'text/plain; charset=utf-8' }).end(`not found: ${req.url}`);
+    refuse(res, 404, 'not found\n'); // the path is not echoed: nothing the request sent comes back
   }
 });
 
@@ -74,6 +129,6 @@ server.on('error', (error) => {
   process.exit(1);
 });
 server.listen(port, host, () => {
-  console.log(`http://${host}:${port}/`);
+  console.log(`http://${host}:${server.address().port}/`);
 });
 for (const signal of ['SIGINT', 'SIGTERM']) process.on(signal, () => server.close(() => process.exit(0)));
