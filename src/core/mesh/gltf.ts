@@ -1,9 +1,11 @@
 // glTF 2.0 (.gltf JSON with data: URIs or external buffers, and .glb), geometry only.
 // three's GLTFLoader needs the DOM (images, fetch) and builds a scene graph, so this reads the
-// accessors itself. Vertex order (docs/conventions.md): the vertices of the triangle primitives
+// accessors itself. Vertex order (CONVENTIONS.md): the vertices of the triangle primitives
 // concatenated in document order, meshes[] then primitives[]; indices are offset accordingly.
 // Each mesh is placed by the world transform of the first node (in nodes[] order) that uses it;
 // a mesh no node uses keeps its local coordinates. Normals transform by the inverse transpose.
+// The JSON is untrusted: every index, offset, count and stride is checked against what it refers
+// to, and the bytes an accessor needs against its buffer view, before anything is allocated.
 
 import { MeshError } from './MeshError.ts';
 import { finishMesh } from './finishMesh.ts';
@@ -17,11 +19,31 @@ const GLB_MAGIC = 0x46546c67; // "glTF" little-endian
 const CHUNK_JSON = 0x4e4f534a; // "JSON"
 const CHUNK_BIN = 0x004e4942; // "BIN\0"
 
-const COMPONENT_SIZE: Record<number, number> = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
-const TYPE_COMPONENTS: Record<string, number> = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
+// Maps, not object literals: a file's "constructor" or "__proto__" must not find Object.prototype.
+const COMPONENT_SIZE = new Map<unknown, number>([[5120, 1], [5121, 1], [5122, 2], [5123, 2], [5125, 4], [5126, 4]]);
+const TYPE_COMPONENTS = new Map<unknown, number>([['SCALAR', 1], ['VEC2', 2], ['VEC3', 3], ['VEC4', 4], ['MAT2', 4], ['MAT3', 9], ['MAT4', 16]]);
 const UNSUPPORTED_EXTENSIONS = ['KHR_draco_mesh_compression', 'EXT_meshopt_compression', 'KHR_meshopt_compression'];
 
 const MODE_TRIANGLES = 4, MODE_STRIP = 5, MODE_FAN = 6;
+
+/**
+ * The most vertices and triangles read from one file. Byte checks bound what one accessor can
+ * claim, but primitives may share an accessor (and an accessor with no buffer view is all zeros),
+ * so a small file could otherwise ask for billions; 2²⁴ vertices is far beyond what the app
+ * precomputes transfer for, and its arrays stay well under a gigabyte.
+ */
+const MAX_VERTICES = 1 << 24;
+const MAX_TRIANGLES = 1 << 25;
+
+/** A JSON value for a message: numbers and short strings as written, containers by kind. */
+function show(value: unknown): string {
+  if (Array.isArray(value)) return 'an array';
+  if (value !== null && typeof value === 'object') return 'an object';
+  if (typeof value === 'string') return JSON.stringify(value.length > 30 ? `${value.slice(0, 30)}…` : value);
+  return String(value);
+}
+
+const isObject = (value: unknown): value is Json => typeof value === 'object' && value !== null && !Array.isArray(value);
 
 /** Decodes base64 without Buffer (works in the browser and in Node ≥ 16 through atob). */
 function decodeBase64(text: string): Uint8Array {
@@ -87,6 +109,7 @@ function multiply(a: Mat4, b: Mat4): Mat4 {
 
 /** A node's local matrix: `matrix`, or T·R·S from translation, rotation [x, y, z, w] and scale. */
 function localMatrix(node: Json, fileName: string, index: number): Mat4 {
+  if (!isObject(node)) throw new MeshError(fileName, `nodes[${index}]: expected an object, got ${show(node)}`);
   const finite = (arr: unknown, n: number, what: string): number[] => {
     if (!Array.isArray(arr) || arr.length !== n || !arr.every((x) => typeof x === 'number' && Number.isFinite(x))) {
       throw new MeshError(fileName, `nodes[${index}].${what}: expected ${n} finite numbers`);
@@ -115,23 +138,35 @@ function localMatrix(node: Json, fileName: string, index: number): Mat4 {
   return m;
 }
 
-/** World matrix of every node that uses each mesh first (nodes[] order); undefined if none. */
+/**
+ * World matrix of the first node (nodes[] order) that uses each mesh; undefined if none. Each
+ * node's world matrix is computed once (parent world × local), so deep hierarchies take linear
+ * time; a parent chain that comes back to itself is an error.
+ */
 function meshWorldMatrices(json: Json, fileName: string): (Mat4 | undefined)[] {
   const nodes: Json[] = Array.isArray(json.nodes) ? json.nodes : [];
   const parent = new Int32Array(nodes.length).fill(-1);
   nodes.forEach((node, i) => {
     for (const child of Array.isArray(node?.children) ? node.children : []) {
-      if (!Number.isInteger(child) || child < 0 || child >= nodes.length) throw new MeshError(fileName, `nodes[${i}].children: bad node index ${child}`);
+      if (!Number.isInteger(child) || child < 0 || child >= nodes.length) throw new MeshError(fileName, `nodes[${i}].children: bad node index ${show(child)}`);
       parent[child] = i;
     }
   });
+  const worldOf: (Mat4 | undefined)[] = new Array(nodes.length);
+  const onPath = new Uint8Array(nodes.length);
   const world = (i: number): Mat4 => {
-    let m = localMatrix(nodes[i], fileName, i);
-    const seen = new Set([i]);
-    for (let p = parent[i]; p >= 0; p = parent[p]) {
-      if (seen.has(p)) throw new MeshError(fileName, `nodes[${i}]: the node hierarchy has a cycle`);
-      seen.add(p);
-      m = multiply(localMatrix(nodes[p], fileName, p), m);
+    const path: number[] = [];
+    let p = i;
+    for (; p >= 0 && worldOf[p] === undefined; p = parent[p]) {
+      if (onPath[p]) throw new MeshError(fileName, `nodes[${i}]: the node hierarchy has a cycle`);
+      onPath[p] = 1;
+      path.push(p);
+    }
+    let m = p >= 0 ? worldOf[p]! : identity();
+    for (let k = path.length - 1; k >= 0; k--) {
+      m = multiply(m, localMatrix(nodes[path[k]], fileName, path[k]));
+      worldOf[path[k]] = m;
+      onPath[path[k]] = 0;
     }
     return m;
   };
@@ -140,7 +175,7 @@ function meshWorldMatrices(json: Json, fileName: string): (Mat4 | undefined)[] {
   nodes.forEach((node, i) => {
     const m = node?.mesh;
     if (m === undefined) return;
-    if (!Number.isInteger(m) || m < 0 || m >= meshCount) throw new MeshError(fileName, `nodes[${i}].mesh: bad mesh index ${m}`);
+    if (!Number.isInteger(m) || m < 0 || m >= meshCount) throw new MeshError(fileName, `nodes[${i}].mesh: bad mesh index ${show(m)}`);
     if (result[m] === undefined) result[m] = world(i);
   });
   return result;
@@ -160,8 +195,28 @@ function normalMatrix(m: Mat4): { n: Float64Array; det: number } {
   return { n, det };
 }
 
+/** `count` elements of `components` values in a buffer view, checked to lie inside it. */
+interface ElementSource {
+  view: DataView;
+  byteOffset: number;
+  stride: number;
+  componentType: number;
+  size: number;
+}
+
+/** An accessor checked against the document and its bytes, not read yet. */
+interface AccessorPlan {
+  where: string;
+  count: number;
+  components: number;
+  componentType: number;
+  normalized: boolean;
+  elements?: ElementSource;
+  sparse?: { count: number; indices: ElementSource; values: ElementSource };
+}
+
 class GltfReader {
-  private readonly buffers: (Uint8Array | undefined)[] = [];
+  private readonly buffers: Uint8Array[] = [];
 
   constructor(
     private readonly json: Json,
@@ -199,7 +254,7 @@ class GltfReader {
           this.fail(`buffers[${b}]: cannot read "${uri}" (${(err as Error).message})`);
         }
       }
-      const byteLength = buffer.byteLength;
+      const byteLength = buffer?.byteLength;
       if (typeof byteLength === 'number' && data.byteLength < byteLength) {
         this.fail(`truncated: buffers[${b}] should have ${byteLength} bytes, it has ${data.byteLength}`);
       }
@@ -207,78 +262,129 @@ class GltfReader {
     }
   }
 
-  /** Reads an accessor as doubles, `components` per element; integer types dequantised if normalized. */
-  readAccessor(index: unknown, what: string, allowed: readonly number[]): { data: Float64Array; count: number; components: number } {
-    const accessors: Json[] = Array.isArray(this.json.accessors) ? this.json.accessors : [];
-    if (!Number.isInteger(index) || (index as number) < 0 || (index as number) >= accessors.length) this.fail(`${what}: bad accessor index ${index}`);
-    const a = accessors[index as number];
-    const where = `accessors[${index}] (${what})`;
-    const components = TYPE_COMPONENTS[a?.type];
-    if (!components || !COMPONENT_SIZE[a?.componentType]) this.fail(`${where}: bad type ${a?.type} / componentType ${a?.componentType}`);
-    if (!allowed.includes(a.componentType)) this.fail(`${where}: componentType ${a.componentType} is not allowed here`);
-    const count = a.count;
-    if (!Number.isInteger(count) || count < 0) this.fail(`${where}: bad count ${count}`);
-    const data = new Float64Array(count * components);
-    if (a.bufferView !== undefined) {
-      this.readElements(a.bufferView, a.byteOffset ?? 0, count, components, a.componentType, a.normalized === true, where, (k, c, v) => {
-        data[k * components + c] = v;
-      });
-    }
-    if (a.sparse) {
-      // Sparse accessors: the listed elements replace those of the base (all zeros without a bufferView).
-      const s = a.sparse;
-      const n = s.count;
-      if (!Number.isInteger(n) || n < 0) this.fail(`${where}: bad sparse count ${n}`);
-      const at = new Float64Array(n);
-      this.readElements(s.indices?.bufferView, s.indices?.byteOffset ?? 0, n, 1, s.indices?.componentType, false, `${where} sparse indices`, (k, _c, v) => {
-        if (v >= count) this.fail(`${where}: sparse index ${v} is out of range`);
-        at[k] = v;
-      });
-      this.readElements(s.values?.bufferView, s.values?.byteOffset ?? 0, n, components, a.componentType, a.normalized === true, `${where} sparse values`, (k, c, v) => {
-        data[at[k] * components + c] = v;
-      });
-    }
-    return { data, count, components };
+  /** A non-negative integer offset (0 when absent). */
+  private offset(value: unknown, what: string): number {
+    if (value === undefined) return 0;
+    if (!Number.isSafeInteger(value) || (value as number) < 0) this.fail(`${what}: expected a byte offset, got ${show(value)}`);
+    return value as number;
   }
 
-  /** Reads `count` elements of `components` values from a buffer view, honouring byteStride. */
-  private readElements(
-    viewIndex: unknown, byteOffset: number, count: number, components: number, componentType: number,
-    normalized: boolean, label: string, into: (k: number, c: number, v: number) => void,
-  ): void {
+  /**
+   * Where `count` elements of `components` × `componentType` start in buffer view `viewIndex`
+   * at `byteOffset`, after checking that all of them lie inside the view and the view inside its
+   * buffer — so a count the bytes cannot back is refused before anything is allocated for it.
+   */
+  private elements(viewIndex: unknown, byteOffset: unknown, count: number, components: number, componentType: unknown, label: string): ElementSource {
     const views: Json[] = Array.isArray(this.json.bufferViews) ? this.json.bufferViews : [];
-    if (!Number.isInteger(viewIndex) || (viewIndex as number) < 0 || (viewIndex as number) >= views.length) this.fail(`${label}: bad bufferView index ${viewIndex}`);
-    const csize = COMPONENT_SIZE[componentType];
-    if (!csize) this.fail(`${label}: bad componentType ${componentType}`);
+    if (!Number.isInteger(viewIndex) || (viewIndex as number) < 0 || (viewIndex as number) >= views.length) this.fail(`${label}: bad bufferView index ${show(viewIndex)}`);
+    const size = COMPONENT_SIZE.get(componentType);
+    if (!size) this.fail(`${label}: bad componentType ${show(componentType)}`);
+    const where = `bufferViews[${viewIndex}]`;
     const bv = views[viewIndex as number];
-    const buffer = this.buffers[bv.buffer];
-    if (!buffer) this.fail(`bufferViews[${viewIndex}]: bad buffer index ${bv.buffer}`);
-    const viewStart = bv.byteOffset ?? 0;
+    if (!isObject(bv)) this.fail(`${where}: expected an object, got ${show(bv)}`);
+    const bufferIndex = bv.buffer;
+    if (!Number.isInteger(bufferIndex) || bufferIndex < 0 || bufferIndex >= this.buffers.length) this.fail(`${where}: bad buffer index ${show(bufferIndex)}`);
+    const buffer = this.buffers[bufferIndex];
+    const viewStart = this.offset(bv.byteOffset, `${where}.byteOffset`);
     const viewLength = bv.byteLength;
-    if (!Number.isInteger(viewLength) || viewStart + viewLength > buffer.byteLength) {
-      this.fail(`truncated: bufferViews[${viewIndex}] runs past the end of buffers[${bv.buffer}]`);
-    }
-    const element = components * csize;
+    if (!Number.isSafeInteger(viewLength) || viewLength < 0) this.fail(`${where}.byteLength: expected a byte count, got ${show(viewLength)}`);
+    if (viewStart + viewLength > buffer.byteLength) this.fail(`truncated: ${where} runs past the end of buffers[${bufferIndex}]`);
+    const element = components * size;
     const stride = bv.byteStride ?? element;
-    if (count > 0 && byteOffset + stride * (count - 1) + element > viewLength) this.fail(`truncated: ${label} runs past the end of bufferViews[${viewIndex}]`);
-    const view = new DataView(buffer.buffer, buffer.byteOffset + viewStart, viewLength);
-    for (let k = 0; k < count; k++) {
-      for (let c = 0; c < components; c++) {
-        const o = byteOffset + stride * k + csize * c;
-        let v: number;
-        // Normalized integers map to [0, 1] or [−1, 1] (glTF 2.0 spec, accessor "normalized").
-        switch (componentType) {
-          case 5120: v = view.getInt8(o); if (normalized) v = Math.max(v / 127, -1); break;
-          case 5121: v = view.getUint8(o); if (normalized) v /= 255; break;
-          case 5122: v = view.getInt16(o, true); if (normalized) v = Math.max(v / 32767, -1); break;
-          case 5123: v = view.getUint16(o, true); if (normalized) v /= 65535; break;
-          case 5125: v = view.getUint32(o, true); break;
-          default: v = view.getFloat32(o, true);
-        }
-        into(k, c, v);
+    if (!Number.isSafeInteger(stride) || stride < element) {
+      this.fail(`${where}.byteStride: ${show(stride)} is less than one element of ${label} (${element} bytes)`);
+    }
+    const start = this.offset(byteOffset, `${label} byteOffset`);
+    if (count > 0 && start + stride * (count - 1) + element > viewLength) {
+      this.fail(`truncated: ${label} (${count} elements of ${element} bytes) runs past the end of ${where}`);
+    }
+    return { view: new DataView(buffer.buffer, buffer.byteOffset + viewStart, viewLength), byteOffset: start, stride, componentType: componentType as number, size };
+  }
+
+  /** Checks accessor `index` (its type, count, bytes and sparse part) without reading it. */
+  accessor(index: unknown, what: string, allowed: readonly number[]): AccessorPlan {
+    const accessors: Json[] = Array.isArray(this.json.accessors) ? this.json.accessors : [];
+    if (!Number.isInteger(index) || (index as number) < 0 || (index as number) >= accessors.length) this.fail(`${what}: bad accessor index ${show(index)}`);
+    const a = accessors[index as number];
+    const where = `accessors[${index}] (${what})`;
+    if (!isObject(a)) this.fail(`${where}: expected an object, got ${show(a)}`);
+    const components = TYPE_COMPONENTS.get(a.type);
+    if (!components || !COMPONENT_SIZE.has(a.componentType)) this.fail(`${where}: bad type ${show(a.type)} / componentType ${show(a.componentType)}`);
+    if (!allowed.includes(a.componentType)) this.fail(`${where}: componentType ${a.componentType} is not allowed here`);
+    const count = a.count;
+    if (!Number.isSafeInteger(count) || count < 0) this.fail(`${where}: bad count ${show(count)}`);
+    const plan: AccessorPlan = { where, count, components, componentType: a.componentType, normalized: a.normalized === true };
+    if (a.bufferView !== undefined) {
+      plan.elements = this.elements(a.bufferView, a.byteOffset, count, components, a.componentType, where);
+    } else if (count > MAX_VERTICES) {
+      // No bytes bound the count of an all-zero accessor.
+      this.fail(`${where}: ${count} elements without a bufferView (at most ${MAX_VERTICES} are read)`);
+    }
+    if (a.sparse !== undefined) {
+      // Sparse accessors: the listed elements replace those of the base (all zeros without a bufferView).
+      const s = a.sparse;
+      if (!isObject(s)) this.fail(`${where}: sparse: expected an object, got ${show(s)}`);
+      const n = s.count;
+      if (!Number.isSafeInteger(n) || n < 0) this.fail(`${where}: bad sparse count ${show(n)}`);
+      if (!isObject(s.indices) || !isObject(s.values)) this.fail(`${where}: sparse needs "indices" and "values" objects`);
+      if (![5121, 5123, 5125].includes(s.indices.componentType)) this.fail(`${where}: sparse indices must be unsigned integers, got componentType ${show(s.indices.componentType)}`);
+      plan.sparse = {
+        count: n,
+        indices: this.elements(s.indices.bufferView, s.indices.byteOffset, n, 1, s.indices.componentType, `${where} sparse indices`),
+        values: this.elements(s.values.bufferView, s.values.byteOffset, n, components, a.componentType, `${where} sparse values`),
+      };
+    }
+    return plan;
+  }
+
+  /** Reads a checked accessor as doubles, `components` per element; integer types dequantised if normalized. */
+  read(plan: AccessorPlan): Float64Array {
+    const { count, components, normalized } = plan;
+    const data = new Float64Array(count * components);
+    if (plan.elements) readElements(plan.elements, count, components, normalized, (k, c, v) => { data[k * components + c] = v; });
+    if (plan.sparse) {
+      const at = new Float64Array(plan.sparse.count);
+      readElements(plan.sparse.indices, plan.sparse.count, 1, false, (k, _c, v) => {
+        if (v >= count) this.fail(`${plan.where}: sparse index ${v} is out of range`);
+        at[k] = v;
+      });
+      readElements(plan.sparse.values, plan.sparse.count, components, normalized, (k, c, v) => { data[at[k] * components + c] = v; });
+    }
+    return data;
+  }
+}
+
+/** Reads `count` checked elements of `components` values, honouring byteStride. */
+function readElements(source: ElementSource, count: number, components: number, normalized: boolean, into: (k: number, c: number, v: number) => void): void {
+  const { view, byteOffset, stride, componentType, size } = source;
+  for (let k = 0; k < count; k++) {
+    for (let c = 0; c < components; c++) {
+      const o = byteOffset + stride * k + size * c;
+      let v: number;
+      // Normalized integers map to [0, 1] or [−1, 1] (glTF 2.0 spec, accessor "normalized").
+      switch (componentType) {
+        case 5120: v = view.getInt8(o); if (normalized) v = Math.max(v / 127, -1); break;
+        case 5121: v = view.getUint8(o); if (normalized) v /= 255; break;
+        case 5122: v = view.getInt16(o, true); if (normalized) v = Math.max(v / 32767, -1); break;
+        case 5123: v = view.getUint16(o, true); if (normalized) v /= 65535; break;
+        case 5125: v = view.getUint32(o, true); break;
+        default: v = view.getFloat32(o, true);
       }
+      into(k, c, v);
     }
   }
+}
+
+/** One triangle primitive, checked, with where its vertices and triangles go in the mesh. */
+interface PrimitivePlan {
+  what: string;
+  mode: number;
+  position: AccessorPlan;
+  normal?: AccessorPlan;
+  indices?: AccessorPlan;
+  world?: Mat4;
+  vertexBase: number;
+  triangles: number;
 }
 
 /** Parses a glTF 2.0 JSON document (with its GLB binary chunk, if any) into one TriangleMesh. */
@@ -288,7 +394,7 @@ export async function parseGLTFDocument(
   bin?: Uint8Array,
   resolve?: ResolveResource,
 ): Promise<TriangleMesh> {
-  if (typeof json !== 'object' || json === null || Array.isArray(json)) throw new MeshError(fileName, 'not a glTF document (the JSON is not an object)');
+  if (!isObject(json)) throw new MeshError(fileName, 'not a glTF document (the JSON is not an object)');
   const version = json.asset?.version;
   if (typeof version !== 'string') throw new MeshError(fileName, 'not a glTF document (no asset.version)');
   if (!version.startsWith('2.')) throw new MeshError(fileName, `glTF version ${version} is not supported (only 2.x)`);
@@ -299,84 +405,111 @@ export async function parseGLTFDocument(
   await reader.loadBuffers(bin, resolve);
   const worlds = meshWorldMatrices(json, fileName);
 
-  const positions: number[] = [];
-  const normals: number[] = [];
-  const indices: number[] = [];
+  // First every primitive is checked and counted, so the arrays are allocated once, at their size.
+  const plans: PrimitivePlan[] = [];
+  let vertexTotal = 0, triangleTotal = 0, skipped = 0;
   let anyNormals = false;
-  let skipped = 0;
   const meshes: Json[] = Array.isArray(json.meshes) ? json.meshes : [];
   for (let m = 0; m < meshes.length; m++) {
     const primitives: Json[] = Array.isArray(meshes[m]?.primitives) ? meshes[m].primitives : [];
-    const world = worlds[m];
-    const nm = world ? normalMatrix(world) : undefined;
-    const mirrored = nm !== undefined && nm.det < 0;
     for (let p = 0; p < primitives.length; p++) {
       const prim = primitives[p];
       const what = `meshes[${m}].primitives[${p}]`;
+      if (!isObject(prim)) throw new MeshError(fileName, `${what}: expected an object, got ${show(prim)}`);
       const mode = prim.mode ?? MODE_TRIANGLES;
       if (mode !== MODE_TRIANGLES && mode !== MODE_STRIP && mode !== MODE_FAN) { skipped++; continue; }
-      if (prim.attributes?.POSITION === undefined) throw new MeshError(fileName, `${what} has no POSITION attribute`);
-      const pos = reader.readAccessor(prim.attributes.POSITION, `${what} POSITION`, [5120, 5121, 5122, 5123, 5126]);
-      if (pos.components !== 3) throw new MeshError(fileName, `${what} POSITION must be VEC3`);
-      const base = positions.length / 3;
-      for (let v = 0; v < pos.count; v++) {
-        let x = pos.data[3 * v], y = pos.data[3 * v + 1], z = pos.data[3 * v + 2];
-        if (world) {
-          const w = world;
-          [x, y, z] = [w[0] * x + w[4] * y + w[8] * z + w[12], w[1] * x + w[5] * y + w[9] * z + w[13], w[2] * x + w[6] * y + w[10] * z + w[14]];
-        }
-        positions.push(x, y, z);
-      }
+      if (!isObject(prim.attributes) || prim.attributes.POSITION === undefined) throw new MeshError(fileName, `${what} has no POSITION attribute`);
+      const position = reader.accessor(prim.attributes.POSITION, `${what} POSITION`, [5120, 5121, 5122, 5123, 5126]);
+      if (position.components !== 3) throw new MeshError(fileName, `${what} POSITION must be VEC3`);
+      let normal: AccessorPlan | undefined;
       if (prim.attributes.NORMAL !== undefined) {
-        const nor = reader.readAccessor(prim.attributes.NORMAL, `${what} NORMAL`, [5120, 5122, 5126]);
-        if (nor.components !== 3 || nor.count !== pos.count) throw new MeshError(fileName, `${what} NORMAL must be VEC3 with one entry per vertex`);
+        normal = reader.accessor(prim.attributes.NORMAL, `${what} NORMAL`, [5120, 5122, 5126]);
+        if (normal.components !== 3 || normal.count !== position.count) throw new MeshError(fileName, `${what} NORMAL must be VEC3 with one entry per vertex`);
         anyNormals = true;
-        for (let v = 0; v < nor.count; v++) {
-          let x = nor.data[3 * v], y = nor.data[3 * v + 1], z = nor.data[3 * v + 2];
-          if (nm) {
-            const n = nm.n;
-            [x, y, z] = [n[0] * x + n[1] * y + n[2] * z, n[3] * x + n[4] * y + n[5] * z, n[6] * x + n[7] * y + n[8] * z];
-          }
-          normals.push(x, y, z);
-        }
-      } else {
-        for (let v = 0; v < pos.count; v++) normals.push(0, 0, 0); // computed later
       }
-      let local: ArrayLike<number>;
+      let indices: AccessorPlan | undefined;
       if (prim.indices !== undefined) {
-        const idx = reader.readAccessor(prim.indices, `${what} indices`, [5121, 5123, 5125]);
-        if (idx.components !== 1) throw new MeshError(fileName, `${what} indices must be SCALAR`);
-        local = idx.data;
-      } else {
-        local = Array.from({ length: pos.count }, (_, k) => k);
+        indices = reader.accessor(prim.indices, `${what} indices`, [5121, 5123, 5125]);
+        if (indices.components !== 1) throw new MeshError(fileName, `${what} indices must be SCALAR`);
       }
-      for (let k = 0; k < local.length; k++) {
-        if (local[k] >= pos.count) throw new MeshError(fileName, `${what}: index ${local[k]} is out of range (the primitive has ${pos.count} vertices)`);
-      }
-      // Triangles of the primitive in its own order; strips alternate winding, fans share corner 0.
-      const emit = (a: number, b: number, c: number) => {
-        if (mirrored) indices.push(base + a, base + c, base + b); // a mirroring transform flips winding
-        else indices.push(base + a, base + b, base + c);
-      };
-      if (mode === MODE_TRIANGLES) {
-        if (local.length % 3 !== 0) throw new MeshError(fileName, `${what}: ${local.length} indices is not a whole number of triangles`);
-        for (let k = 0; k < local.length; k += 3) emit(local[k], local[k + 1], local[k + 2]);
-      } else if (mode === MODE_STRIP) {
-        for (let k = 0; k + 2 < local.length; k++) {
-          if (k % 2 === 0) emit(local[k], local[k + 1], local[k + 2]);
-          else emit(local[k + 1], local[k], local[k + 2]);
-        }
-      } else {
-        for (let k = 1; k + 1 < local.length; k++) emit(local[0], local[k], local[k + 1]);
-      }
+      const n = indices ? indices.count : position.count;
+      if (mode === MODE_TRIANGLES && n % 3 !== 0) throw new MeshError(fileName, `${what}: ${n} indices is not a whole number of triangles`);
+      const triangles = mode === MODE_TRIANGLES ? n / 3 : Math.max(0, n - 2);
+      plans.push({ what, mode, position, normal, indices, world: worlds[m], vertexBase: vertexTotal, triangles });
+      vertexTotal += position.count;
+      triangleTotal += triangles;
+      if (vertexTotal > MAX_VERTICES) throw new MeshError(fileName, `the primitives have more than ${MAX_VERTICES} vertices in all (at most that many are read)`);
+      if (triangleTotal > MAX_TRIANGLES) throw new MeshError(fileName, `the primitives have more than ${MAX_TRIANGLES} triangles in all (at most that many are read)`);
     }
   }
-  if (indices.length === 0) {
-    throw new MeshError(fileName, skipped > 0 ? 'glTF has only point or line primitives, no triangles' : 'glTF has no mesh primitives');
+  if (triangleTotal === 0) {
+    throw new MeshError(fileName, plans.length > 0 ? 'glTF triangle primitives have too few indices to make a triangle'
+      : skipped > 0 ? 'glTF has only point or line primitives, no triangles' : 'glTF has no mesh primitives');
   }
-  const positionArray = new Float32Array(positions);
-  const indexArray = new Uint32Array(indices);
-  return finishMesh(fileName, positionArray, indexArray, anyNormals ? new Float32Array(normals) : undefined);
+
+  const positions = new Float32Array(3 * vertexTotal);
+  const normals = anyNormals ? new Float32Array(3 * vertexTotal) : undefined; // zeros: computed later
+  const indices = new Uint32Array(3 * triangleTotal);
+  let t = 0;
+  for (const plan of plans) {
+    const { what, world, vertexBase: base } = plan;
+    const count = plan.position.count;
+    const pos = reader.read(plan.position);
+    for (let v = 0; v < count; v++) {
+      const x = pos[3 * v], y = pos[3 * v + 1], z = pos[3 * v + 2];
+      const o = 3 * (base + v);
+      if (world) {
+        const w = world;
+        positions[o] = w[0] * x + w[4] * y + w[8] * z + w[12];
+        positions[o + 1] = w[1] * x + w[5] * y + w[9] * z + w[13];
+        positions[o + 2] = w[2] * x + w[6] * y + w[10] * z + w[14];
+      } else {
+        positions[o] = x; positions[o + 1] = y; positions[o + 2] = z;
+      }
+    }
+    const nm = world ? normalMatrix(world) : undefined;
+    if (plan.normal && normals) {
+      const nor = reader.read(plan.normal);
+      for (let v = 0; v < count; v++) {
+        const x = nor[3 * v], y = nor[3 * v + 1], z = nor[3 * v + 2];
+        const o = 3 * (base + v);
+        if (nm) {
+          const n = nm.n;
+          normals[o] = n[0] * x + n[1] * y + n[2] * z;
+          normals[o + 1] = n[3] * x + n[4] * y + n[5] * z;
+          normals[o + 2] = n[6] * x + n[7] * y + n[8] * z;
+        } else {
+          normals[o] = x; normals[o + 1] = y; normals[o + 2] = z;
+        }
+      }
+    }
+    const local = plan.indices ? reader.read(plan.indices) : undefined;
+    const n = local ? local.length : count;
+    const index = (k: number) => (local ? local[k] : k);
+    if (local) {
+      for (let k = 0; k < n; k++) {
+        if (local[k] >= count) throw new MeshError(fileName, `${what}: index ${local[k]} is out of range (the primitive has ${count} vertices)`);
+      }
+    }
+    // Triangles of the primitive in its own order; strips alternate winding, fans share corner 0.
+    const mirrored = nm !== undefined && nm.det < 0;
+    const emit = (a: number, b: number, c: number) => {
+      indices[t++] = base + a;
+      if (mirrored) { indices[t++] = base + c; indices[t++] = base + b; } // a mirroring transform flips winding
+      else { indices[t++] = base + b; indices[t++] = base + c; }
+    };
+    if (plan.mode === MODE_TRIANGLES) {
+      for (let k = 0; k < n; k += 3) emit(index(k), index(k + 1), index(k + 2));
+    } else if (plan.mode === MODE_STRIP) {
+      for (let k = 0; k + 2 < n; k++) {
+        if (k % 2 === 0) emit(index(k), index(k + 1), index(k + 2));
+        else emit(index(k + 1), index(k), index(k + 2));
+      }
+    } else {
+      for (let k = 1; k + 1 < n; k++) emit(index(0), index(k), index(k + 1));
+    }
+  }
+  return finishMesh(fileName, positions, indices, normals);
 }
 
 /** A .gltf (JSON text) file; external buffers are read through `resolve`. */

@@ -20,6 +20,11 @@ const TYPE_ALIASES: Record<string, ScalarType> = {
   float: 'float32', float32: 'float32', double: 'float64', float64: 'float64',
 };
 
+/** The scalar type a header word names; own keys only, so "constructor" is no type. */
+function scalarType(word: string | undefined): ScalarType | undefined {
+  return word !== undefined && Object.hasOwn(TYPE_ALIASES, word) ? TYPE_ALIASES[word] : undefined;
+}
+
 const TYPE_SIZE: Record<ScalarType, number> = {
   int8: 1, uint8: 1, int16: 2, uint16: 2, int32: 4, uint32: 4, float32: 4, float64: 8,
 };
@@ -81,12 +86,12 @@ function readHeader(bytes: Uint8Array, fileName: string): PlyHeader {
         const element = elements[elements.length - 1];
         if (!element) throw new MeshError(fileName, `${where}: a property before any element`);
         if (words[1] === 'list') {
-          const countType = TYPE_ALIASES[words[2]], type = TYPE_ALIASES[words[3]];
+          const countType = scalarType(words[2]), type = scalarType(words[3]);
           if (!countType || !type || !words[4]) throw new MeshError(fileName, `${where}: bad list property "${lines[lineNo].trim()}"`);
           if (countType === 'float32' || countType === 'float64') throw new MeshError(fileName, `${where}: a list count must be an integer type`);
           element.properties.push({ name: words[4], type, countType });
         } else {
-          const type = TYPE_ALIASES[words[1]];
+          const type = scalarType(words[1]);
           if (!type || !words[2]) throw new MeshError(fileName, `${where}: bad property "${lines[lineNo].trim()}"`);
           element.properties.push({ name: words[2], type });
         }
