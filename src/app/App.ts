@@ -19,7 +19,10 @@ import { freshStrokeId, type DesignState, type LoadedModel } from './DesignState
 import { DesignDocument, applyEdit, type DesignEdit } from './DesignDocument.ts';
 import { isHidden, recoloured, renamed, strokeUi, withHidden, withUi } from './strokeUi.ts';
 import { TransferService } from './TransferService.ts';
-import { saveModel, saveSessionText } from './autosave.ts';
+import { TabPresence } from './TabPresence.ts';
+import { TabAutosave, type AutosaveHealth } from './TabAutosave.ts';
+import { openTabDesign, type Opening } from './tabOpening.ts';
+import { describeDesign } from './recentDesigns.ts';
 import { bindKeys } from './keyboard.ts';
 import { readPrefs, writePrefs, type Prefs } from './prefs.ts';
 import { EXPORT_WIDTH, baseName, download, isMeshFileName, modelFromFiles } from './files.ts';
@@ -47,6 +50,8 @@ import { bindFileDrop } from './ui/fileDrop.ts';
 import { Panel, describeMesh, type EditPhase } from './ui/Panel.ts';
 import { SpecularPanel, findSpecularControls } from './ui/SpecularPanel.ts';
 import { CrossView } from './ui/CrossView.ts';
+import { RecoveryNotice } from './ui/RecoveryNotice.ts';
+import { AutosaveIndicator } from './ui/AutosaveIndicator.ts';
 
 const DEFAULT_SAMPLES = 1024;
 
@@ -60,6 +65,16 @@ const IDENTITY: Quaternion = [0, 0, 0, 1];
 function describeRotation(q: Quaternion): string {
   const [yaw, pitch, roll] = anglesInDegrees(q).map(formatDegrees);
   return `yaw ${yaw}°, pitch ${pitch}°, roll ${roll}°`;
+}
+
+/** What the status bar says about the design a tab opened on (tabOpening.ts), when it is news. */
+function openingNotice(opening: Opening): { text: string; error: boolean } | null {
+  if (opening.kind === 'copy') return { text: 'This tab is a copy of a design open in another tab: from now on each is autosaved on its own.', error: false };
+  if (opening.kind === 'recovered' && opening.slot.info) return { text: `Restored your last autosaved design (${describeDesign(opening.slot.info)}).`, error: false };
+  if (opening.kind === 'new' && opening.busy > 0) {
+    return { text: `${opening.busy === 1 ? 'Your design is' : `${opening.busy} designs are`} open in another tab: this tab starts a new design, autosaved on its own.`, error: false };
+  }
+  return null;
 }
 
 /** Whether two strokes would be saved the same (edits that change nothing add no undo step). */
@@ -97,8 +112,11 @@ export class App {
   private previewQueued = false;
   private drag: StrokeDrag | null = null;
   private pending: PendingSession | null = null;
-  /** The opened model whose files are in IndexedDB. */
-  private storedModel: LoadedModel | null = null;
+  /** Which tabs have which design open, and this tab's own autosave slot (set by start()). */
+  private readonly presence = new TabPresence();
+  private tab: TabAutosave | null = null;
+  private readonly recovery = new RecoveryNotice(this.ui.viewportWrap);
+  private readonly autosaveIndicator = new AutosaveIndicator(this.ui.statusMessage);
   private solves = 0;
   private readonly defaultSamples: number;
   private prefs: Prefs;
@@ -278,7 +296,7 @@ export class App {
     return this.doc?.state ?? null;
   }
 
-  /** Opens `?session=URL`, else the autosave, else the bunny under the default light. */
+  /** Opens `?session=URL`, else this tab's autosaved design (tabOpening.ts), else the bunny under the default light. */
   async start(): Promise<void> {
     const params = new URLSearchParams(location.search);
     let initial: DesignState | null = null;
@@ -294,15 +312,29 @@ export class App {
         notice = { text: `Could not open the session ${sessionUrl}: ${(error as Error).message}`, error: true };
       }
     }
-    if (!initial) {
-      const restored = await restoreAutosave();
+    // A design opened from ?session= goes into a new slot: no autosaved design is overwritten.
+    const fromUrl = initial !== null;
+    const opening = await openTabDesign(this.presence, { fresh: fromUrl });
+    const tab = new TabAutosave(this.presence, opening.slot);
+    this.tab = tab;
+    this.listenToAutosave(tab);
+    if (!initial && opening.slot.text !== null) {
+      const restored = await restoreAutosave(opening.slot.text, opening.slot.model);
       if (restored.kind === 'state') initial = restored.state;
       else if (restored.kind === 'pending') {
         this.pending = restored.pending;
         notice ??= { text: restored.message, error: false };
-      } else if (restored.kind === 'corrupt') notice ??= { text: restored.message, error: true };
-    }
+        await tab.moveToNewSlot(); // the design waits in its slot for its model; this tab goes on in another
+      } else if (restored.kind === 'corrupt') {
+        notice ??= { text: restored.message, error: true };
+        tab.setAsideUnreadable(opening.slot.text);
+      }
+      if (initial) notice ??= openingNotice(opening);
+    } else if (opening.kind === 'new' && opening.busy > 0) notice ??= openingNotice(opening);
+    // What is shown needs no write when it is what the slot holds or a fresh, untouched design.
+    const saved = initial === null || (!fromUrl && opening.kind !== 'copy');
     initial ??= defaultState(this.defaultSamples);
+    tab.begin(initial, { saved, model: opening.slot.model });
     this.doc = new DesignDocument(initial);
     const pose = this.prefs.camera?.model === initial.session.mesh ? this.prefs.camera.pose : null;
     const shown = this.show(initial, { solve: true, frame: !pose });
@@ -311,6 +343,58 @@ export class App {
     // After the engine's own "ready", so that it is what the status bar says.
     if (notice?.error) this.status.error(notice.text);
     else if (notice) this.status.show(notice.text);
+    void tab.prune().finally(() => this.refreshRecovery());
+  }
+
+  private listenToAutosave(tab: TabAutosave): void {
+    tab.addEventListener('health', (event) => {
+      const { channel, ok, message } = (event as CustomEvent<AutosaveHealth>).detail;
+      this.autosaveIndicator.set(channel, ok ? null : message);
+      // Said once, after the message of the change being saved (so that it is this one that shows).
+      setTimeout(() => (ok ? this.status.show(message) : this.status.error(message)), 0);
+    });
+    tab.addEventListener('forked', (event) => this.status.show((event as CustomEvent<string>).detail));
+    this.recovery.addEventListener('restore', (event) => void this.restoreDesign((event as CustomEvent<string>).detail));
+    // Back in this tab: designs other tabs had open may have been closed meanwhile.
+    document.addEventListener('visibilitychange', () => {
+      if (document.visibilityState === 'visible') void this.refreshRecovery();
+    });
+  }
+
+  /** Offers the autosaved designs no tab has open. */
+  private async refreshRecovery(): Promise<void> {
+    if (this.tab) this.recovery.show(await this.tab.restorable());
+  }
+
+  /** Restore (the autosaved designs notice): design `id` in this tab; the design it had stays autosaved. */
+  private async restoreDesign(id: string): Promise<void> {
+    const tab = this.tab;
+    if (!tab || this.painting || this.selectTool.dragging || this.turning) return;
+    if (tab.failing) {
+      this.status.error('This design is not autosaved (see the status bar): save it to a file (Ctrl+S) before restoring another here.');
+      return;
+    }
+    const slot = await tab.claimDesign(id);
+    if (!slot?.text) {
+      this.status.show('That design has just been opened in another tab, or is gone: it is not restored here.');
+      void this.refreshRecovery();
+      return;
+    }
+    const restored = await restoreAutosave(slot.text, slot.model);
+    if (restored.kind !== 'state') {
+      tab.unclaim(slot);
+      if (restored.kind === 'pending') this.status.show(restored.message);
+      else if (restored.kind === 'corrupt') this.status.error(restored.message);
+      return;
+    }
+    const what = slot.info ? describeDesign(slot.info) : plural(restored.state.session.strokes.length, 'stroke');
+    tab.adopt(slot, restored.state);
+    this.select(null);
+    this.pending = null;
+    this.doc = new DesignDocument(restored.state);
+    await this.show(restored.state, { solve: true, frame: true });
+    this.status.show(`Restored ${what}. The design this tab had stays autosaved in this browser.`);
+    void this.refreshRecovery();
   }
 
   // ——— state changes ———
@@ -381,13 +465,9 @@ export class App {
     });
   }
 
+  /** Into this tab's own slot (TabAutosave.ts); failures are said once, by its 'health' events. */
   private autosave(state: DesignState): void {
-    if (!saveSessionText(serializeSession(state.session))) this.status.error('Autosave failed (browser storage is full or disabled): save the session to a file to keep it.');
-    if (state.model.files && state.model !== this.storedModel) {
-      this.storedModel = state.model;
-      saveModel({ name: state.model.ref, files: state.model.files }).catch(() =>
-        this.status.error(`Could not keep a copy of ${state.model.ref} in the browser: after a reload you will be asked to open it again.`));
-    }
+    this.tab?.save(state);
   }
 
   private updateHistoryButtons(): void {

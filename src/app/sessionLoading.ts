@@ -6,7 +6,7 @@ import { defaultSession, type Session } from '../core/formats/Session.ts';
 import { checkSessionAgainstMesh, parseSession } from '../core/formats/sessionFile.ts';
 import { builtinMesh } from '../core/mesh/builtinMeshes.ts';
 import type { DesignState, LoadedModel } from './DesignState.ts';
-import { loadModel, loadSessionText } from './autosave.ts';
+import { loadModel } from './autosave.ts';
 import { baseName, modelFromStored, modelFromUrl } from './files.ts';
 import { sameOriginUrl } from './sameOriginUrl.ts';
 
@@ -62,10 +62,8 @@ export type Restored =
   | { kind: 'pending'; pending: PendingSession; message: string }
   | { kind: 'corrupt'; message: string };
 
-/** The autosaved design, with its model from IndexedDB when it is not a built-in. */
-export async function restoreAutosave(): Promise<Restored> {
-  const text = loadSessionText();
-  if (text === null) return { kind: 'none' };
+/** An autosaved design's text, with its model from IndexedDB (under `modelKey`) when it is not a built-in. */
+export async function restoreAutosave(text: string, modelKey: string | undefined): Promise<Restored> {
   const fileName = 'autosave';
   let session: Session;
   try {
@@ -75,7 +73,7 @@ export async function restoreAutosave(): Promise<Restored> {
   }
   try {
     if (session.mesh.startsWith(BUILTIN_PREFIX)) return { kind: 'state', state: sessionOn(session, builtinModel(session.mesh), fileName) };
-    const stored = await loadModel();
+    const stored = modelKey === undefined ? null : await loadModel(modelKey);
     if (stored && baseName(stored.name).toLowerCase() === baseName(session.mesh).toLowerCase()) {
       const model = await modelFromStored(stored);
       return { kind: 'state', state: sessionOn(session, model, fileName) };
