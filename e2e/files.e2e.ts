@@ -9,7 +9,7 @@ import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
 import { targetRadianceFromPick } from '../src/app/colorPick.ts';
 import {
-  channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
+  autosavedText, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, setAutosavedText, solveCount,
   statusText, viewportGrid, waitForComputedTransfer, waitForSolves, withApp,
 } from './harness.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
@@ -121,13 +121,13 @@ describe('files and autosave', () => {
     const after = await pixelsAt(page, strokePath);
     const worst = Math.max(...after.map((p, k) => channelDistance(p, before[k])));
     expect(worst, `before ${JSON.stringify(before)} after ${JSON.stringify(after)}`).toBeLessThanOrEqual(2);
-    const saved = await page.evaluate(() => localStorage.getItem('illumination-brush:session'));
+    const saved = await autosavedText(page);
     expect(parseSession(saved!, 'autosave').strokes).toHaveLength(1);
     expect(errors).toEqual([]);
   });
 
   test('a corrupt autosave is set aside with a message, and the bunny opens under the default light', async () => {
-    await page.evaluate(() => localStorage.setItem('illumination-brush:session', '{"format": "illumination-brush-session", "version": 1, "mesh": 42}'));
+    await setAutosavedText(page, '{"format": "illumination-brush-session", "version": 1, "mesh": 42}');
     await page.reload();
     await waitForComputedTransfer(page);
     await expect.poll(() => statusText(page)).toMatch(/autosaved design could not be read/i);

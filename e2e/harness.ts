@@ -5,6 +5,7 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
 import { afterAll, beforeAll, inject } from 'vitest';
+import { TAB_DESIGN_KEY, designKey } from '../src/app/autosave.ts';
 import { CHROMIUM, requireChromium } from '../test/requiredTool.ts';
 
 export const SCREENSHOTS = join(dirname(fileURLToPath(import.meta.url)), 'screenshots');
@@ -149,6 +150,23 @@ export function line(a: [number, number], b: [number, number], count: number): [
 
 export async function screenshot(page: Page, name: string): Promise<void> {
   await page.screenshot({ path: join(SCREENSHOTS, `${name}.png`) });
+}
+
+/** The session text this tab has autosaved (its own slot, src/app/autosave.ts), or null when none is written. */
+export async function autosavedText(page: Page): Promise<string | null> {
+  return page.evaluate(([tabKey, prefix]) => {
+    const id = sessionStorage.getItem(tabKey);
+    return id === null ? null : localStorage.getItem(prefix + id);
+  }, [TAB_DESIGN_KEY, designKey('')]);
+}
+
+/** Replaces this tab's autosaved session text (to test what a reload does with it). */
+export async function setAutosavedText(page: Page, text: string): Promise<void> {
+  await page.evaluate(([tabKey, prefix, text]) => {
+    const id = sessionStorage.getItem(tabKey);
+    if (id === null) throw new Error('this tab has no autosaved design');
+    localStorage.setItem(prefix + id, text);
+  }, [TAB_DESIGN_KEY, designKey(''), text]);
 }
 
 export async function statusText(page: Page): Promise<string> {

@@ -10,7 +10,7 @@ import type { Browser, BrowserContext, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Quaternion } from '../src/core/formats/Session.ts';
 import {
-  channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
+  autosavedText, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
   statusText, viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
@@ -100,7 +100,7 @@ describe('rotate lighting', () => {
     const [held] = await pixelsAt(page, [droppedAt]);
     const live = await fields();
     expect(live, 'the rotation fields follow the drag').not.toEqual(['0', '0', '0']);
-    expect(rotationOf((await page.evaluate(() => localStorage.getItem('illumination-brush:session')))!)).toEqual(IDENTITY);
+    expect(rotationOf((await autosavedText(page))!)).toEqual(IDENTITY);
     await screenshot(page, '32-rotate-held');
     solves = await solveCount(page);
     await page.mouse.up();

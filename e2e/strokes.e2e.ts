@@ -11,7 +11,7 @@ import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
 import { surfacePointPosition } from '../src/core/strokes/surfacePoint.ts';
 import { targetRadianceFromPick } from '../src/app/colorPick.ts';
 import {
-  cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText,
+  autosavedText, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText,
   viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
@@ -134,7 +134,7 @@ describe('strokes as objects', () => {
       await input(hex);
       await waitForSolves(page, solves + 1);
     }
-    expect(await page.evaluate(() => localStorage.getItem('illumination-brush:session'))).toBe(painted); // not yet an edit
+    expect(await autosavedText(page)).toBe(painted); // not yet an edit
     const solves = await solveCount(page);
     await colour.evaluate((el) => el.dispatchEvent(new Event('change', { bubbles: true })));
     await waitForSolves(page, solves + 1);
@@ -216,7 +216,7 @@ describe('strokes as objects', () => {
     await name.press('ArrowLeft');
     await name.press('Delete');
     await name.press('Enter');
-    const autosaved = async () => parseSession((await page.evaluate(() => localStorage.getItem('illumination-brush:session')))!, 'autosave');
+    const autosaved = async () => parseSession((await autosavedText(page))!, 'autosave');
     await expect.poll(async () => (await autosaved()).strokes[0].extra?.ui).toMatchObject({ name: 'Back light' });
     expect((await autosaved()).strokes).toHaveLength(2);
     expect(await page.getByRole('button', { name: 'Select stroke' }).getAttribute('aria-pressed')).toBe('true');
