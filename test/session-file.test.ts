@@ -239,3 +239,93 @@ describe('checkSessionAgainstMesh', () => {
     expect(f).toThrow(/strokes\[1\]\.path\[1\]\.face: stroke "cool" touches face 8, but the mesh "m.obj" has 8 triangles/);
   });
 });
+
+describe('"__proto__", "constructor" and "prototype" keys are plain data', () => {
+  // Every field present (defaults written out), so what is written back can equal what was read.
+  const SPECIAL = `{
+  "format": "illumination-brush-session",
+  "version": 1,
+  "mesh": "m.obj",
+  "material": { "albedo": [0.8, 0.8, 0.8], "specular": [0.5, 0.5, 0.5], "shininess": 20, "__proto__": { "polluted": "material" } },
+  "transfer": { "shadows": true, "samples": 1024, "bounces": 0, "constructor": { "prototype": { "polluted": "transfer" } } },
+  "solver": { "bands": 3, "nonNegative": true, "adaptive": true, "prototype": 7 },
+  "rotation": [0, 0, 0, 1],
+  "strokes": [
+    { "id": "a", "kind": "diffuse", "color": [1, 0.5, 0.25], "vertices": [1, 2],
+      "__proto__": { "polluted": "stroke", "kind": "specular" }, "constructor": "stroke", "prototype": null,
+      "ui": { "name": "warm", "__proto__": { "polluted": "ui" }, "constructor": { "name": "x" } } },
+    { "id": "b", "kind": "diffuse", "color": [0, 0, 1], "radius": 0.5,
+      "path": [{ "face": 0, "bary": [1, 0, 0], "__proto__": { "polluted": "point" } }] }
+  ],
+  "__proto__": { "polluted": "top", "mesh": "builtin:bunny" },
+  "constructor": { "prototype": { "polluted": "top constructor" } },
+  "prototype": [{ "__proto__": { "polluted": "in an array" } }],
+  "app": { "__proto__": { "polluted": "nested" }, "deeper": { "constructor": { "prototype": { "polluted": "deeper" } } } }
+}`;
+
+  /** JSON with sorted keys (own properties only, "__proto__" included), to compare values. */
+  function canonical(value: unknown): string {
+    if (value === null || typeof value !== 'object') return JSON.stringify(value);
+    if (Array.isArray(value)) return `[${value.map(canonical).join(',')}]`;
+    return `{${Object.keys(value).sort().map((k) => `${JSON.stringify(k)}:${canonical((value as Record<string, unknown>)[k])}`).join(',')}}`;
+  }
+
+  const prototypeKeys = () => Object.getOwnPropertyNames(Object.prototype).sort();
+
+  it('are kept as own properties at every level, and Object.prototype stays as it was', () => {
+    const before = prototypeKeys();
+    const s = parseSession(SPECIAL, FILE);
+    expect(({} as Record<string, unknown>).polluted).toBeUndefined();
+    expect(prototypeKeys()).toEqual(before);
+    // The known fields were read from the file, not from a "__proto__" object's look-alikes.
+    expect(s.mesh).toBe('m.obj');
+    expect(s.strokes[0].kind).toBe('diffuse');
+    const own = (o: object | undefined, k: string) => {
+      expect(o).toBeDefined();
+      expect(Object.getPrototypeOf(o)).toBe(Object.prototype);
+      expect(Object.hasOwn(o!, k)).toBe(true);
+      return (o as Record<string, unknown>)[k];
+    };
+    expect(own(s.extra, '__proto__')).toEqual({ polluted: 'top', mesh: 'builtin:bunny' });
+    expect(own(s.extra, 'constructor')).toEqual({ prototype: { polluted: 'top constructor' } });
+    expect(Object.keys(s.extra!)).toEqual(['__proto__', 'constructor', 'prototype', 'app']);
+    expect(own(s.material.extra, '__proto__')).toEqual({ polluted: 'material' });
+    expect(own(s.transfer.extra, 'constructor')).toEqual({ prototype: { polluted: 'transfer' } });
+    expect(own(s.solver.extra, 'prototype')).toBe(7);
+    expect(own(s.strokes[0].extra, '__proto__')).toEqual({ polluted: 'stroke', kind: 'specular' });
+    expect(own(s.strokes[0].extra, 'constructor')).toBe('stroke');
+    expect(own(s.strokes[0].extra, 'prototype')).toBeNull();
+    const ui = own(s.strokes[0].extra, 'ui') as object;
+    expect(own(ui, '__proto__')).toEqual({ polluted: 'ui' });
+    expect(own((s.strokes[1].path![0] as { extra?: object }).extra, '__proto__')).toEqual({ polluted: 'point' });
+  });
+
+  it('are written back: the same values, and byte for byte from then on', () => {
+    const before = prototypeKeys();
+    const s = parseSession(SPECIAL, FILE);
+    const written = serializeSession(s);
+    expect(canonical(JSON.parse(written))).toBe(canonical(JSON.parse(SPECIAL)));
+    expect(written).toContain('"__proto__": { "polluted": "top", "mesh": "builtin:bunny" }');
+    const again = parseSession(written, FILE);
+    // (toStrictEqual compares `.constructor`, which here is data: compare the values instead.)
+    expect(canonical(again)).toBe(canonical(s));
+    expect(serializeSession(again)).toBe(written);
+    expect(prototypeKeys()).toEqual(before);
+    expect(({} as Record<string, unknown>).polluted).toBeUndefined();
+  });
+
+  it('a stroke extra key named like Object.prototype methods survives (fast-check, seed 77)', () => {
+    const key = fc.constantFrom('__proto__', 'constructor', 'prototype', 'toString', 'hasOwnProperty', 'valueOf', '__defineGetter__', 'isPrototypeOf');
+    fc.assert(fc.property(fc.dictionary(key, fc.jsonValue({ maxDepth: 3 }), { minKeys: 1 }), (extra) => {
+      const text = `{"format":"illumination-brush-session","version":1,"mesh":"m.obj","strokes":[{"id":"s","kind":"diffuse","color":[1,1,1],"vertices":[0],` +
+        `${Object.entries(extra).map(([k, v]) => `${JSON.stringify(k)}:${JSON.stringify(v)}`).join(',')}}],` +
+        `${Object.entries(extra).map(([k, v]) => `${JSON.stringify(k)}:${JSON.stringify(v)}`).join(',')}}`;
+      const s = parseSession(text, FILE);
+      const back = JSON.parse(serializeSession(s));
+      const original = JSON.parse(text);
+      expect(canonical(back.strokes[0])).toBe(canonical(original.strokes[0]));
+      for (const k of Object.keys(extra)) expect(canonical(back[k])).toBe(canonical(original[k]));
+      expect(({} as Record<string, unknown>).polluted).toBeUndefined();
+    }), { seed: 77, numRuns: 200 });
+  });
+});

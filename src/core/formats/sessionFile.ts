@@ -1,5 +1,7 @@
 // The session file (`*.ibsession.json`) of docs/contract.md: parsing with validation of every field,
 // defaults for missing optional fields, unknown fields kept (in `extra`) and written back.
+// Keys are data: "__proto__", "constructor" or "prototype" are kept as own properties like any
+// other unknown field (never assigned, which would set an object's prototype instead).
 // Errors are SessionErrors naming the file and the field path, e.g.
 //   "s.ibsession.json: strokes[0].color: expected 3 numbers, got 2".
 
@@ -29,6 +31,21 @@ const POINT_KEYS = ['face', 'bary'];
 /** Below this length a quaternion has no meaningful direction. */
 const MIN_QUATERNION_LENGTH = 1e-6;
 
+/** The most visibility samples the transfer precomputation takes (src/core/prt/transferOptions.ts). */
+export const MAX_TRANSFER_SAMPLES = 1 << 24;
+
+/**
+ * Deeper than any session needs (its own fields nest 4 levels); far deeper nesting in unknown
+ * fields would overflow the stack of everything that walks the session recursively afterwards
+ * (the serializer, structuredClone, IndexedDB), so it is refused here, by name.
+ */
+export const MAX_JSON_DEPTH = 256;
+
+/** Sets an own, enumerable data property — for "__proto__" too, where `obj[key] = v` would not. */
+function defineOwn(obj: JsonObject, key: string, value: unknown): void {
+  Object.defineProperty(obj, key, { value, enumerable: true, writable: true, configurable: true });
+}
+
 /** Short description of a JSON value for error messages. */
 function describe(value: unknown): string {
   if (value === null) return 'null';
@@ -56,7 +73,7 @@ class FieldReader {
     const unknown = Object.keys(obj).filter((k) => !known.includes(k));
     if (unknown.length === 0) return undefined;
     const out: Record<string, unknown> = {};
-    for (const k of unknown) out[k] = obj[k];
+    for (const k of unknown) defineOwn(out, k, obj[k]);
     return out;
   }
 
@@ -134,6 +151,7 @@ function parseTransfer(r: FieldReader, value: unknown, defaults: TransferSetting
     samples: obj.samples === undefined ? defaults.samples : r.integer(obj.samples, 'transfer.samples', 1),
     bounces: obj.bounces === undefined ? defaults.bounces : r.integer(obj.bounces, 'transfer.bounces', 0),
   };
+  if (transfer.samples > MAX_TRANSFER_SAMPLES) r.fail('transfer.samples', `at most ${MAX_TRANSFER_SAMPLES} samples, got ${transfer.samples}`);
   const extra = r.extra(obj, TRANSFER_KEYS);
   if (extra) transfer.extra = extra;
   return transfer;
@@ -191,6 +209,28 @@ function parsePoint(r: FieldReader, value: unknown, field: string): SurfacePoint
   return point;
 }
 
+/** Refuses JSON nested deeper than MAX_JSON_DEPTH, naming the path to where it gets too deep. */
+function checkDepth(r: FieldReader, json: unknown): void {
+  interface Entry { value: unknown; depth: number; parent?: Entry; key?: string | number }
+  // The path is built only for the entry that fails: building it for every entry costs depth².
+  const pathOf = (e: Entry): string => {
+    const keys: (string | number)[] = [];
+    for (let at: Entry | undefined = e; at?.parent; at = at.parent) keys.push(at.key!);
+    return keys.reverse().reduce<string>((path, k) => (typeof k === 'number' ? `${path}[${k}]` : path ? `${path}.${k}` : k), '');
+  };
+  const stack: Entry[] = [{ value: json, depth: 1 }];
+  while (stack.length > 0) {
+    const entry = stack.pop()!;
+    if (entry.depth > MAX_JSON_DEPTH) r.fail(pathOf(entry), `nested more than ${MAX_JSON_DEPTH} levels deep`);
+    const v = entry.value;
+    if (Array.isArray(v)) {
+      v.forEach((x, k) => { if (typeof x === 'object' && x !== null) stack.push({ value: x, depth: entry.depth + 1, parent: entry, key: k }); });
+    } else if (typeof v === 'object' && v !== null) {
+      for (const [k, x] of Object.entries(v)) if (typeof x === 'object' && x !== null) stack.push({ value: x, depth: entry.depth + 1, parent: entry, key: k });
+    }
+  }
+}
+
 /** Parses and validates a session file; throws SessionError naming the file and field. */
 export function parseSession(text: string, fileName: string): Session {
   const r: FieldReader = new FieldReader(fileName); // typed, so that r.fail() narrows
@@ -200,6 +240,7 @@ export function parseSession(text: string, fileName: string): Session {
   } catch (err) {
     throw new SessionError(fileName, '', `not valid JSON (${(err as Error).message})`);
   }
+  checkDepth(r, json);
   const top = r.object(json, '(top level)');
   if (top.format !== SESSION_FORMAT) {
     r.fail('format', top.format === undefined
@@ -237,7 +278,7 @@ export function parseSession(text: string, fileName: string): Session {
 
 /** Known fields first (in docs/contract.md's order), then the unknown ones kept from loading. */
 function withExtra(known: JsonObject, extra: Record<string, unknown> | undefined): JsonObject {
-  if (extra) for (const [k, v] of Object.entries(extra)) if (!(k in known)) known[k] = v;
+  if (extra) for (const [k, v] of Object.entries(extra)) if (!Object.hasOwn(known, k)) defineOwn(known, k, v);
   return known;
 }
 
@@ -279,9 +320,11 @@ export function prettyJson(value: unknown, indent: string): string {
   if (Array.isArray(value)) {
     if (value.length === 0) return '[]';
     if (value.every((x) => x === null || typeof x !== 'object')) return `[${value.map((x) => JSON.stringify(x) ?? 'null').join(', ')}]`;
-    const oneLine = `[${value.map((x) => prettyJson(x, inner)).join(', ')}]`;
+    // Each item once: formatting it again for the multi-line form would cost 2^depth.
+    const items = value.map((x) => prettyJson(x, inner));
+    const oneLine = `[${items.join(', ')}]`;
     if (oneLine.length <= 80 && !oneLine.includes('\n')) return oneLine;
-    return `[\n${value.map((x) => inner + prettyJson(x, inner)).join(',\n')}\n${indent}]`;
+    return `[\n${items.map((item) => inner + item).join(',\n')}\n${indent}]`;
   }
   const entries = Object.entries(value as JsonObject).filter(([, v]) => v !== undefined);
   if (entries.length === 0) return '{}';
