@@ -10,10 +10,21 @@
 // max(r, g, b)/255.5 of its value (relative error ≤ 1/255.5 for the brightest channel).
 // Scanlines of width 8…32767 are written run-length encoded in the "new" format (per-channel
 // runs); other widths are written flat. The reader also takes old-style RLE and flat files.
+// Reading refuses, as an ImageError naming the file, anything the bytes cannot back before
+// allocating for it: every scanline takes at least one 4-byte pixel or run, so a header claiming
+// more scanlines than the bytes left is truncated; old-style runs can repeat a pixel 255·2^(8k)
+// times, so the size is also capped (MAX_PIXELS).
+
+import { ImageError } from './ImageError.ts';
 
 const MIN_RLE_WIDTH = 8;
 const MAX_RLE_WIDTH = 0x7fff;
 const MIN_RUN = 4; // shorter runs are cheaper as literals (rgbe.c's MINRUNLENGTH)
+
+/** 16384 × 8192, the largest lat-long HDRIs in common use; 1.6 GB as float RGB. */
+export const MAX_PIXELS = 1 << 27;
+/** Radiance headers are a few short lines; past this it is not one. */
+const MAX_HEADER_BYTES = 1 << 16;
 
 export interface RGBEImage {
   width: number;
@@ -145,12 +156,15 @@ interface Layout {
 }
 
 /** Parses a resolution string such as "-Y 512 +X 1024" (any of Radiance's eight orientations). */
-function parseResolution(line: string): Layout {
+function parseResolution(line: string, fileName: string): Layout {
   const m = /^([-+])([XY])\s+(\d+)\s+([-+])([XY])\s+(\d+)\s*$/.exec(line);
-  if (!m || m[2] === m[5]) throw new Error(`hdr: bad resolution line "${line.slice(0, 40)}"`);
+  if (!m || m[2] === m[5]) throw new ImageError(fileName, `bad resolution line "${line.slice(0, 40)}"`);
   const slowSign = m[1], slowAxis = m[2], slowN = Number(m[3]);
   const fastSign = m[4], fastN = Number(m[6]);
-  if (slowN < 1 || fastN < 1) throw new Error(`hdr: empty image (${line})`);
+  if (slowN < 1 || fastN < 1) throw new ImageError(fileName, `empty image (${line})`);
+  if (slowN * fastN > MAX_PIXELS) {
+    throw new ImageError(fileName, `${line.trim()}: ${slowN * fastN} pixels is more than this program reads (${MAX_PIXELS}, 16384 × 8192)`);
+  }
   const yFirst = slowAxis === 'Y';
   const width = yFirst ? fastN : slowN;
   const height = yFirst ? slowN : fastN;
@@ -174,37 +188,51 @@ function parseResolution(line: string): Layout {
   };
 }
 
-export function decodeRGBE(bytes: Uint8Array): RGBEImage {
+/**
+ * Reads a Radiance HDR file. Errors are ImageErrors whose message starts with `fileName` (by
+ * default "hdr", so messages read "hdr: truncated header" where no file name is known).
+ */
+export function decodeRGBE(bytes: Uint8Array, fileName = 'hdr'): RGBEImage {
+  const fail = (reason: string) => new ImageError(fileName, reason);
   let pos = 0;
   const readLine = (): string => {
     let s = '';
-    while (pos < bytes.length && bytes[pos] !== 0x0a) s += String.fromCharCode(bytes[pos++]);
-    if (pos >= bytes.length) throw new Error('hdr: truncated header');
+    while (pos < bytes.length && bytes[pos] !== 0x0a && pos < MAX_HEADER_BYTES) s += String.fromCharCode(bytes[pos++]);
+    if (pos >= MAX_HEADER_BYTES) throw fail(`the header is longer than ${MAX_HEADER_BYTES} bytes (not a Radiance HDR file?)`);
+    if (pos >= bytes.length) throw fail('truncated header');
     pos++; // the newline
     return s.replace(/\r$/, '');
   };
-  if (bytes.length < 2 || bytes[0] !== 0x23 || bytes[1] !== 0x3f) throw new Error('hdr: not a Radiance HDR file (no "#?" signature)');
+  if (bytes.length < 2 || bytes[0] !== 0x23 || bytes[1] !== 0x3f) throw fail('not a Radiance HDR file (no "#?" signature)');
   readLine(); // "#?RADIANCE", "#?RGBE", …
   for (;;) {
     const line = readLine();
     if (line === '') break;
     const format = /^FORMAT=(.*)$/.exec(line);
-    if (format && format[1].trim() !== '32-bit_rle_rgbe') throw new Error(`hdr: unsupported pixel format "${format[1].trim()}" (only 32-bit_rle_rgbe)`);
+    if (format && format[1].trim() !== '32-bit_rle_rgbe') throw fail(`unsupported pixel format "${format[1].trim()}" (only 32-bit_rle_rgbe)`);
   }
-  const layout = parseResolution(readLine());
+  const layout = parseResolution(readLine(), fileName);
   const { scanlines, length } = layout;
+  if (4 * scanlines > bytes.length - pos) {
+    throw fail(`truncated: ${scanlines} scanlines need at least ${4 * scanlines} bytes, the file has ${bytes.length - pos} after the header`);
+  }
   const data = new Float32Array(layout.width * layout.height * 3);
   const line = new Uint8Array(4 * length); // one scanline, RGBE interleaved
+  const scales = new Float64Array(256);
+  for (let e = 0; e < 256; e++) scales[e] = rgbeScale(e);
   const store = (s: number) => {
+    // A scanline is a row or column walked in one direction: its first pixel and a fixed step.
+    const first = layout.pixelIndex(s, 0);
+    const step = length > 1 ? layout.pixelIndex(s, 1) - first : 0;
     for (let k = 0; k < length; k++) {
-      const scale = rgbeScale(line[4 * k + 3]);
-      const p = 3 * layout.pixelIndex(s, k);
+      const scale = scales[line[4 * k + 3]];
+      const p = 3 * (first + step * k);
       data[p] = line[4 * k] * scale;
       data[p + 1] = line[4 * k + 1] * scale;
       data[p + 2] = line[4 * k + 2] * scale;
     }
   };
-  const truncated = (s: number) => new Error(`hdr: truncated pixel data at scanline ${s} of ${scanlines}`);
+  const truncated = (s: number) => fail(`truncated pixel data at scanline ${s} of ${scanlines}`);
   // Old-style pixels may repeat the previous one, even across scanlines: keep it between calls.
   let prev = [0, 0, 0, 0];
   let shift = 0;
@@ -213,7 +241,7 @@ export function decodeRGBE(bytes: Uint8Array): RGBEImage {
       bytes[pos] === 2 && bytes[pos + 1] === 2 && (bytes[pos + 2] & 0x80) === 0;
     if (newRLE) {
       const encodedLength = (bytes[pos + 2] << 8) | bytes[pos + 3];
-      if (encodedLength !== length) throw new Error(`hdr: scanline ${s} says width ${encodedLength}, the header ${length}`);
+      if (encodedLength !== length) throw fail(`scanline ${s} says width ${encodedLength}, the header ${length}`);
       pos += 4;
       for (let c = 0; c < 4; c++) {
         let k = 0;
@@ -222,11 +250,11 @@ export function decodeRGBE(bytes: Uint8Array): RGBEImage {
           let count = bytes[pos++];
           if (count > 128) {
             count -= 128;
-            if (k + count > length || pos >= bytes.length) throw new Error(`hdr: bad run length in scanline ${s}`);
+            if (k + count > length || pos >= bytes.length) throw fail(`bad run length in scanline ${s}`);
             const value = bytes[pos++];
             for (let t = 0; t < count; t++) line[4 * (k + t) + c] = value;
           } else {
-            if (count === 0 || k + count > length) throw new Error(`hdr: bad run length in scanline ${s}`);
+            if (count === 0 || k + count > length) throw fail(`bad run length in scanline ${s}`);
             if (pos + count > bytes.length) throw truncated(s);
             for (let t = 0; t < count; t++) line[4 * (k + t) + c] = bytes[pos++];
           }
@@ -235,15 +263,17 @@ export function decodeRGBE(bytes: Uint8Array): RGBEImage {
       }
       shift = 0;
     } else {
-      // Flat pixels, with old-style runs: (1, 1, 1, n) repeats the previous pixel n << shift times.
+      // Flat pixels, with old-style runs: (1, 1, 1, n) repeats the previous pixel n·2^shift times
+      // (consecutive runs make the higher digits, base 256). Multiplied, not shifted: a 32-bit
+      // shift wraps to a negative count after four runs.
       let k = 0;
       while (k < length) {
         if (pos + 4 > bytes.length) throw truncated(s);
         const r = bytes[pos], g = bytes[pos + 1], b = bytes[pos + 2], e = bytes[pos + 3];
         pos += 4;
         if (r === 1 && g === 1 && b === 1) {
-          const repeat = e << shift;
-          if (k + repeat > length) throw new Error(`hdr: bad old-style run in scanline ${s}`);
+          const repeat = e * 2 ** shift;
+          if (k + repeat > length) throw fail(`bad old-style run in scanline ${s}`);
           for (let t = 0; t < repeat; t++) line.set(prev, 4 * (k + t));
           k += repeat;
           shift += 8;
