@@ -3,12 +3,13 @@
 //
 // Triangle k of a strip, by the OpenGL rule (OpenGL core specification, "Triangle Strips"; the
 // glTF 2.0 specification's primitive topologies list the same triangles, cyclically rotated):
-// (v[k], v[k+1], v[k+2]) for even k, (v[k+1], v[k], v[k+2]) for odd k. Swapping the first two corners of every other triangle gives
-// every triangle of a strip the orientation of its first one, so a strip that starts
-// counter-clockwise seen from outside stays counter-clockwise — the winding computeVertexNormals
-// turns into outward normals (right-handed, docs/conventions.md). Triangles with a repeated index are
-// dropped (strip writers repeat vertices to turn corners and to join strips); they still count for
-// the parity, so the triangles after them keep the orientation they were written with.
+// (v[k], v[k+1], v[k+2]) for even k, (v[k+1], v[k], v[k+2]) for odd k. Swapping the first two
+// corners of every other triangle gives every triangle of a strip the orientation of its first
+// one, so a strip that starts counter-clockwise seen from outside stays counter-clockwise — the
+// winding computeVertexNormals turns into outward normals (right-handed, docs/conventions.md).
+// Triangles with a repeated index are dropped (strip writers repeat vertices to turn corners and
+// to join strips); they still count for the parity, so the triangles after them keep the
+// orientation they were written with.
 
 /** Appends the triangles of `strip[start … end)` (one strip, no separators) to `out`. */
 function unrollOne(strip: ArrayLike<number>, start: number, end: number, out: number[]): void {
