@@ -1,5 +1,5 @@
 // The project's one mesh type: indexed triangles on plain typed arrays, vertices in file order
-// (CONVENTIONS.md). Nothing here depends on three.js.
+// (docs/conventions.md). Nothing here depends on three.js.
 
 export interface TriangleMesh {
   /** xyz per vertex, in the coordinates the file gave. */

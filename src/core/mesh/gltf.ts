@@ -1,6 +1,6 @@
 // glTF 2.0 (.gltf JSON with data: URIs or external buffers, and .glb), geometry only.
 // three's GLTFLoader needs the DOM (images, fetch) and builds a scene graph, so this reads the
-// accessors itself. Vertex order (CONVENTIONS.md): the vertices of the triangle primitives
+// accessors itself. Vertex order (docs/conventions.md): the vertices of the triangle primitives
 // concatenated in document order, meshes[] then primitives[]; indices are offset accordingly.
 // Each mesh is placed by the world transform of the first node (in nodes[] order) that uses it;
 // a mesh no node uses keeps its local coordinates. Normals transform by the inverse transpose.
