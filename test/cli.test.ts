@@ -138,6 +138,28 @@ describe('illumbrush solve and shade', () => {
   });
 });
 
+describe('hidden strokes', () => {
+  it('a stroke hidden in the app (ui.hidden) is left out of the solve, as the app leaves it out', () => {
+    const design = (strokes: unknown[]) => ({
+      ...BASE, mesh: relative(dir, torusPath), transfer: { shadows: true, samples: 16, bounces: 0 },
+      solver: { bands: 3, nonNegative: true, adaptive: false }, strokes,
+    });
+    const warm = { id: 'warm', kind: 'diffuse', color: [1.2, 0.7, 0.3], vertices: [0, 1, 2, 3, 4, 5, 6, 7] };
+    const green = { id: 'green', kind: 'diffuse', color: [0, 3, 0], vertices: [600, 601, 602, 603], ui: { hidden: true } };
+    const withHidden = run(['solve', session('hidden.ibsession.json', design([warm, green])), '--out', join(dir, 'hidden')]);
+    const without = run(['solve', session('shown.ibsession.json', design([warm])), '--out', join(dir, 'shown')]);
+    expect(withHidden.status, withHidden.stderr).toBe(0);
+    expect(without.status, without.stderr).toBe(0);
+    expect(withHidden.stderr).toMatch(/1 hidden stroke left out of the solve/);
+    const lighting = (name: string) => readLightingFile(readFileSync(join(dir, name, 'lighting.json'), 'utf8'));
+    expect(Array.from(lighting('hidden').coefficients)).toEqual(Array.from(lighting('shown').coefficients));
+    // Shown, the green stroke does change the light: the comparison above can fail.
+    const shownGreen = run(['solve', session('green.ibsession.json', design([warm, { ...green, ui: {} }])), '--out', join(dir, 'green')]);
+    expect(shownGreen.status, shownGreen.stderr).toBe(0);
+    expect(Array.from(lighting('green').coefficients)).not.toEqual(Array.from(lighting('shown').coefficients));
+  });
+});
+
 describe('bad input → exit 2 with one line on stderr', () => {
   const good = (over: Record<string, unknown> = {}) => ({
     ...BASE, mesh: torusPath, transfer: { samples: 4 },

@@ -90,11 +90,4 @@ export function withHidden(stroke: Stroke, hidden: boolean): Stroke {
   return withUi(stroke, { hidden: hidden ? true : undefined });
 }
 
-export function isHidden(stroke: Stroke): boolean {
-  return storedUi(stroke).hidden === true;
-}
-
-/** The strokes that take part in the solve, in order. */
-export function visibleStrokes(strokes: readonly Stroke[]): Stroke[] {
-  return strokes.filter((s) => !isHidden(s));
-}
+export { isHiddenStroke as isHidden, visibleStrokes } from '../core/strokes/strokeVisibility.ts';

@@ -11,6 +11,7 @@ import { SpecularDesign } from '../core/specular/SpecularDesign.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
 import { materialOf, specularFaceSizeOf } from '../core/specular/SpecularMaterial.ts';
 import { vertexCount } from '../core/mesh/TriangleMesh.ts';
+import { visibleStrokes } from '../core/strokes/strokeVisibility.ts';
 import { CliError } from './CliError.ts';
 import { note, stderrProgress } from './progress.ts';
 import type { DesignInput } from './loadInput.ts';
@@ -47,9 +48,9 @@ function asBadInput<T>(input: DesignInput, work: () => T): T {
 export function runSpecularDesign(input: DesignInput): SpecularLighting {
   const { session, mesh } = input;
   const design = new SpecularDesign(mesh, materialOf(session, input.sessionPath).specular, { faceSize: specularFaceSizeOf(session, input.sessionPath) });
-  asBadInput(input, () => design.setStrokes(session.strokes));
+  asBadInput(input, () => design.setStrokes(visibleStrokes(session.strokes)));
   const specular = design.solve(session.rotation);
-  const strokes = session.strokes.filter((s) => s.kind === 'specular').length;
+  const strokes = visibleStrokes(session.strokes).filter((s) => s.kind === 'specular').length;
   if (strokes > 0) {
     const { fit } = specular;
     const unseen = fit.unseen > 0 ? `, ${fit.unseen} painted vertices face away from their eye and are left out` : '';
@@ -74,7 +75,9 @@ export async function runDesign(input: DesignInput): Promise<DesignResult> {
   }
   progress.done();
   const design = new DiffuseDesign(mesh, transfer, bands, session.material.albedo);
-  asBadInput(input, () => design.setStrokes(session.strokes));
+  asBadInput(input, () => design.setStrokes(visibleStrokes(session.strokes)));
+  const hidden = session.strokes.length - visibleStrokes(session.strokes).length;
+  if (hidden > 0) note(`${hidden} hidden stroke${hidden > 1 ? 's' : ''} left out of the solve, as the app leaves them out`);
   const lighting = design.solve(session.solver, session.rotation);
   const radiance = diffuseRadiance(transfer, bands, lighting, session.material.albedo);
   return { lighting, radiance, specular };
