@@ -230,7 +230,7 @@ describe('rotate lighting', () => {
     expect(await fields()).toEqual(['90', '0', '0']);
     await screenshot(page, '36-yaw-90');
     // The panorama turned a quarter about +Y: L′(ω) = L(R⁻¹ω) puts at azimuth φ what was at
-    // φ + 90°, i.e. a quarter of the width to the right (CONVENTIONS.md lat-long layout).
+    // φ + 90°, i.e. a quarter of the width to the right (docs/conventions.md lat-long layout).
     const panoramaAfter = await panorama();
     const { width, height } = panoramaAfter;
     let shifted = 0, unshifted = 0;

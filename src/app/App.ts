@@ -146,7 +146,7 @@ export class App {
       },
       rotation: () => {
         const q = this.state?.session.rotation;
-        return q && Math.abs(q[3]) < 1 ? [...q] : undefined; // CONTRACT.md: strokes count in the frame they were painted in
+        return q && Math.abs(q[3]) < 1 ? [...q] : undefined; // docs/contract.md: strokes count in the frame they were painted in
       },
       newStrokeId: () => freshStrokeId(this.state?.session.strokes ?? []),
       strokeChanged: (stroke) => this.engine.updateLiveStroke(stroke, this.prefs.immediate),
