@@ -3,7 +3,7 @@
 // brings the design back; a corrupt autosave starts fresh with a message.
 import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
-import type { Browser, BrowserContext, Download, Page } from 'playwright-core';
+import type { Download, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
@@ -15,11 +15,9 @@ import {
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
 
-let browser: Browser;
-let context: BrowserContext;
 let page: Page;
 let errors: string[];
-withApp((app) => ({ browser, context, page, errors } = app));
+withApp((app) => ({ page, errors } = app));
 
 async function chooseFile(button: string, file: { name: string; mimeType: string; buffer: Buffer }): Promise<void> {
   const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.getByRole('button', { name: button, exact: true }).click()]);

@@ -2,7 +2,7 @@
 // painted place shows orange; paint blue below; Undo takes the blue back.
 import { describe, expect, test } from 'vitest';
 import { readFileSync } from 'node:fs';
-import type { Browser, BrowserContext, Download, Page } from 'playwright-core';
+import type { Download, Page } from 'playwright-core';
 import { evalSHSum } from '../src/core/sh/basis.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
 import { displayColor } from '../src/app/colorPick.ts';
@@ -12,11 +12,9 @@ import {
   solveCount, statusText, viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
-let browser: Browser;
-let context: BrowserContext;
 let page: Page;
 let errors: string[];
-withApp((app) => ({ browser, context, page, errors } = app));
+withApp((app) => ({ page, errors } = app));
 
 const brightness = (c: RGB) => Math.max(...c);
 

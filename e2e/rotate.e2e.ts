@@ -6,7 +6,7 @@
 // rotation, and the Yaw / Pitch / Roll fields.
 import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
-import type { Browser, BrowserContext, Page } from 'playwright-core';
+import type { Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Quaternion } from '../src/core/formats/Session.ts';
 import {
@@ -14,11 +14,9 @@ import {
   statusText, viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
-let browser: Browser;
-let context: BrowserContext;
 let page: Page;
 let errors: string[];
-withApp((app) => ({ browser, context, page, errors } = app));
+withApp((app) => ({ page, errors } = app));
 
 /** The session file Save session downloads, as its text. */
 async function savedText(): Promise<string> {

@@ -5,18 +5,17 @@ import { readFileSync } from 'node:fs';
 import { dirname, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, test } from 'vitest';
-import type { Browser, BrowserContext, Page } from 'playwright-core';
+import type { BrowserContext, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
-import { baseUrl, cornerSquare, frames, newContext, openApp, pixelsAt, screenshot, solveCount, statusText, waitForComputedTransfer, waitForSolves, watchErrors, withApp } from './harness.ts';
+import { baseUrl, cornerSquare, frames, openApp, pixelsAt, screenshot, solveCount, statusText, waitForComputedTransfer, waitForSolves, watchErrors, withApp } from './harness.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
 const torusObj = readFileSync(fixturePath('meshes/torus.obj'));
 
-let browser: Browser;
 let context: BrowserContext;
 let page: Page;
 let errors: string[];
-withApp((app) => ({ browser, context, page, errors } = app));
+withApp((app) => ({ context, page, errors } = app));
 
 /** A session painting the given vertices warm orange (vertices form, as the contract allows). */
 function session(mesh: string, vertices: number[], extra: object = {}): string {

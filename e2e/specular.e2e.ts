@@ -6,7 +6,7 @@
 // writes environment.hdr = diffuse + specular, and the cross and faces as HDR and EXR.
 import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
-import type { Browser, BrowserContext, Download, Page } from 'playwright-core';
+import type { Download, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Stroke } from '../src/core/formats/Session.ts';
 import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
@@ -22,11 +22,9 @@ import {
   waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
-let browser: Browser;
-let context: BrowserContext;
 let page: Page;
 let errors: string[];
-withApp((app) => ({ browser, context, page, errors } = app));
+withApp((app) => ({ page, errors } = app));
 
 interface CameraState { position: number[]; target: number[]; up: number[]; fov: number; flying: boolean }
 const camera = () => page.evaluate(() => (window as unknown as { __illumbrush: { camera(): CameraState } }).__illumbrush.camera());

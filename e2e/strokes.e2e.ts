@@ -4,7 +4,7 @@
 // session byte for byte), and edit strokes in the list (rename, hide, reorder, delete).
 import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
-import type { Browser, BrowserContext, Page } from 'playwright-core';
+import type { Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Stroke } from '../src/core/formats/Session.ts';
 import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
@@ -15,11 +15,9 @@ import {
   viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
-let browser: Browser;
-let context: BrowserContext;
 let page: Page;
 let errors: string[];
-withApp((app) => ({ browser, context, page, errors } = app));
+withApp((app) => ({ page, errors } = app));
 
 /** The session file Save session downloads, as its bytes (text). */
 async function savedText(): Promise<string> {

@@ -119,7 +119,7 @@ describe('bilinear lookup (seamless across faces)', () => {
   const cube = cubeOf(n, smooth);
 
   it('returns the texel value at texel centres and the smooth function in between', () => {
-    const got = new Float64Array(3), want = new Float64Array(3);
+    const got = new Float64Array(3);
     const d = new Float64Array(3);
     texelDirection(n, 3, 7, 30, d);
     sampleCube(cube, d[0], d[1], d[2], got);
