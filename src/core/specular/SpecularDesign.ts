@@ -1,44 +1,53 @@
 // The specular half of a design (paper §3.1 "Specular Brush", §4.2): painted highlights →
 // lights in a cube map whose shading from the painting eye is the painted colour.
 //
-// Every painted vertex j (nearest specular stroke wins, as for diffuse strokes), seen from its
-// stroke's eye e_j, has μ_j = n·v and mirror direction r_j = 2μ_j n − v; in the design's frame
-// ρ_j = R_s⁻¹ r_j, R_s the stroke's `rotation` (CONTRACT.md: a stroke counts in the frame it was
-// painted in, exactly as DiffuseDesign treats its rows). It places one light there: the
-// footprint b̂_j of lightFootprint.ts (radius from the lobe) with intensity w_j (RGB). The light
-// cube is L = Σ_j w_j b̂_j, and the shading of specularShading.ts gives at painted vertex i
-//   S_i = k_s ⊙ g(μ_i) Σ_j A_ij w_j,   A_ij = Σ_u p_ju K(ρ_i · d_u),
-// p_ju the share of light j's power in source-level texel u (sourceFootprint) — the very sum
-// the shading evaluates, so a solution with S_i = painted colour_i is exact in the viewport too.
-// Neighbouring lights overlap (A is far from diagonal), so dividing each colour by its own
-// BRDF (the paper's rule) would overshoot; instead, per channel c, the intensities solve
-//   min Σ_i (g_i (A w_c)_i − colour_ic / k_s,c)²  subject to  w_c ≥ 0
-// (rows weighted by g so the residual is in radiance / k_s), by NNLS on G = diag(g) A
-// (nnlsColumns: only the entries of GᵀG the passive set needs are formed).
-// Where a non-negative exact solution exists (strokes the lobe can resolve), the fit is exact;
-// otherwise it is the least-squares best (a highlight narrower than the lobe cannot be painted
-// sharper than the lobe), and solve().fit reports how close it came.
+// Every painted vertex i (nearest specular stroke wins, as for diffuse strokes), seen from its
+// stroke's eye e_i, has μ_i = n·v and mirror direction r_i = 2μ_i n − v; in the design's frame
+// ρ_i = R_s⁻¹ r_i, R_s the stroke's `rotation` (CONTRACT.md: a stroke counts in the frame it was
+// painted in, exactly as DiffuseDesign treats its rows). The shading of specularShading.ts is
+//   S_i = k_s ⊙ g(μ_i) P(ρ_i),   P(ρ) = Σ_u K(ρ · d_u) E_u   (the source level's texel powers).
+// The mirror directions are grouped into cells (mirrorCells.ts: a cube grid at 0.45 of the lobe's
+// half-maximum angle). Each occupied cell c holds one light, the footprint b̂_c of lightFootprint.ts
+// along ℓ_c (its centroid, or its outermost member at the painted region's edge) with intensity
+// w_c (RGB), and is one row of the fit: its members' weights W_c = Σ g_i², their g²-weighted
+// centroid ρ̄_c, and target τ_c = Σ g_i t_i / W_c (t_i = colour_i / k_s), so that
+//   Σ_{i ∈ c} (g_i a(ρ_i)·w − t_i)² ≈ W_c (a(ρ̄_c)·w − τ_c)² + const,
+// exact when a cell holds one point and to first order in the cell's spread otherwise (the
+// centroid cancels the linear term). a_d(ρ) = Σ_u p_du K(ρ · d_u), p_du the share of light d's
+// power in source texel u. Per channel the intensities solve
+//   min Σ_c W_c (a(ρ̄_c)·w − τ_c)²  subject to  w ≥ 0
+// on the n × n matrix A_cd = √W_c a_d(ρ̄_c) by Lawson–Hanson (nnls.ts), several variables entering
+// per gradient (batch, lights closer than the half-maximum angle never together), with the normal
+// matrix's entries kept between solves (GramCache). A sparse design (points 0.7 h apart or more)
+// is therefore exactly the one-light-per-painted-point solve of denseSpecularSolve.ts; a broad
+// sheen of thousands of vertices costs what its cells cost: n is at most the number of cells the
+// strokes reach (1,600 for Phong 20), and memory is n² doubles for A.
+// Where a non-negative exact solution exists the fit is exact; otherwise it is the least-squares
+// best, and solve().fit reports how close it came at every painted vertex (specularFit.ts).
 //
-// Incremental: painted vertices live in slots; a vertex that changes hands recomputes its slot's
-// row and column of G, O(k · footprint) for k painted vertices, so extending a stroke by a few
-// vertices costs that plus a warm-started NNLS, not a rebuild. Memory: G is C × C doubles for a
-// slot capacity C (the painted count rounded up to a power of two): 8 MB at 1,000 painted
-// vertices, 134 MB at 4,000.
+// Incremental: a vertex that changes hands moves between cells; at the next solve only the cells
+// whose members changed (and the neighbours of cells that appeared or emptied, whose lights may
+// move to or from the edge) recompute their row and column of A — O(n · footprint) each — and
+// the Gram cache gets a rank-two correction per changed row, so a painted segment costs that plus
+// a warm-started NNLS, not a rebuild.
 
 import type { Quaternion, Stroke } from '../formats/Session.ts';
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
 import { StrokeAssignment } from '../strokes/StrokeAssignment.ts';
 import { StrokeError } from '../strokes/StrokeError.ts';
 import { targetsOf, type PaintTargets } from '../strokes/paintTargets.ts';
-import { createCubeMap, cubeTexelDirections } from './CubeMap.ts';
+import { createCubeMap, cubeTexelDirections, texelAngle } from './CubeMap.ts';
 import { DEFAULT_SPECULAR_FACE_SIZE, type SpecularLobe, type SpecularMaterial } from './SpecularMaterial.ts';
 import type { SpecularFit, SpecularLighting } from './SpecularLighting.ts';
-import { lobeKernel, viewScaleFunction, type LobeKernel } from './specularLobe.ts';
-import { footprintRadius, lightFootprint, sourceFootprint, type LightFootprint, type SourceFootprint } from './lightFootprint.ts';
+import { lobeHalfMaxAngle, lobeKernel, viewScaleFunction, type LobeKernel } from './specularLobe.ts';
+import { bilinearSourceFootprint, footprintRadius, lightFootprint, sourceFootprint, sourceLightPicture, type LightFootprint, type SourceFootprint } from './lightFootprint.ts';
 import { recommendedFaceSize, sourceLevelSize, specularSources } from './specularSources.ts';
 import { vertexMirror } from './specularShading.ts';
 import { isIdentityQuaternion } from './rotateDirection.ts';
-import { nnlsColumns } from './nnls.ts';
+import { nnlsSystem } from './nnls.ts';
+import { CELL_FRACTION, cellFaceSize, cellLightDirection, cellNeighbours, cellOfDirection, coarseCellOf, fineCellsOf } from './mirrorCells.ts';
+import { GramCache } from './GramCache.ts';
+import { fitOfShading, shadeDirections } from './specularFit.ts';
 
 export interface SpecularDesignOptions {
   /** Smallest cube face size (default 128); sharp lobes get a larger one (recommendedFaceSize). */
@@ -46,6 +55,19 @@ export interface SpecularDesignOptions {
 }
 
 export { DEFAULT_SPECULAR_FACE_SIZE };
+
+/** Variables entering per gradient evaluation: a sixteenth of the lights (at least one). */
+const BATCH_FRACTION = 1 / 16;
+/** Row blocks a cube face edge: K is 0 behind a light, so most products skip a third of the rows or more. */
+const BLOCK_GRID = 3;
+/**
+ * The NNLS stops when no light left out would lower the objective at a rate above this fraction of
+ * the largest at the start: past that, broad designs spend most of the solve swapping near-equal
+ * neighbours for the last fraction of a percent of the fit.
+ */
+const TOLERANCE = 1e-7;
+/** Lights entering together are at least this many half-maximum angles apart. */
+const CONFLICT_ANGLE = 2;
 
 function sameLobe(a: SpecularLobe, b: SpecularLobe): boolean {
   if (a.model !== b.model) return false;
@@ -60,31 +82,73 @@ export class SpecularDesign {
   private size = 0;
   private level = 0;
   private radius = 0;
+  /** Fine and coarse mirror-cell grids (faces of cells × cells, coarse × coarse; cells = 2·coarse). */
+  private cells = 2;
+  private coarse = 1;
+  private conflictCos = 1;
   private kernel: LobeKernel = () => 0;
   private viewScale: (mu: number) => number = () => 1;
   private levelDirections: Float64Array = new Float64Array(0);
 
-  // Slots (one per constrained painted vertex), capacity C.
-  private capacity = 0;
-  private slotOfVertex: Int32Array;
+  // Painted vertices that are constraints, in slots.
+  private readonly slotOfVertex: Int32Array;
   private vertexOfSlot = new Int32Array(0);
   private strokeOfSlot = new Int32Array(0);
-  private active = new Uint8Array(0);
+  /** Fine mirror cell of each slot's direction (−1: none yet). */
+  private fineOfSlot = new Int32Array(0);
   private rho = new Float64Array(0);
   private g = new Float64Array(0);
-  private weights = new Float64Array(0);
-  private footprints: (LightFootprint | null)[] = [];
-  private sourceFootprints: (SourceFootprint | null)[] = [];
-  /** G_ij (row i: painted vertex, column j: its light), column-major C×C: G[j·C + i]. */
-  private G = new Float64Array(0);
-  private free: number[] = [];
-  private activeCount = 0;
-  /** The active slots, in no particular order, and each slot's position in that list. */
-  private activeList = new Int32Array(0);
-  private positionInList = new Int32Array(0);
+  private g2 = new Float64Array(0);
+  private freeSlots: number[] = [];
+  private painted = 0;
   /** 1 for painted vertices whose eye sees their back (no constraint). */
   private readonly unseen: Uint8Array;
   private readonly mirror = new Float64Array(3);
+
+  // Mirror cells (mirrorCells.ts): painted slots per fine cell, painted count per coarse cell.
+  private fineMembers = new Map<number, number[]>();
+  private coarseCount = new Map<number, number>();
+  /** Coarse cells whose units must be worked out again, and fine cells that filled or emptied. */
+  private dirtyCoarse = new Set<number>();
+  private flippedFine = new Set<number>();
+  /** The units (rows and lights of the solve) standing for each coarse cell. */
+  private unitsOfCoarse = new Map<number, number[]>();
+  // Units, in slots: a fine cell, or a whole interior coarse cell (key 6·fine² + coarse index).
+  private cellOfTexel = new Map<number, number>();
+  private texelOfCell = new Int32Array(0);
+  private members: number[][] = [];
+  private cellWeight = new Float64Array(0);
+  private rowDirection = new Float64Array(0);
+  private lightDirection = new Float64Array(0);
+  /** ρ̄·ℓ at or below which a row sees none of the light (its footprint is all behind). */
+  private behind = new Float64Array(0);
+  private footprints: (LightFootprint | null)[] = [];
+  private sourceFootprints: (SourceFootprint | null)[] = [];
+  /** 1: one painted point's footprint light; 2: a cell's bilinear light (0: none). */
+  private lightKind = new Uint8Array(0);
+  private weights = new Float64Array(0);
+  private freeCells: number[] = [];
+  private cellCount = 0;
+  /** Cells whose members changed since the last solve. */
+  private changed = new Set<number>();
+  /** How many lights' footprints use each source texel, and the texels in use. */
+  private sourceUse = new Int32Array(0);
+  private sourceList = new Int32Array(0);
+  private sourceListStale = true;
+  private krow = new Float64Array(0);
+
+  // A over the cells in the matrix, in canonical order (by cell index): A[d·n + c] = A_cd.
+  private order = new Int32Array(0);
+  private position = new Int32Array(0);
+  private A = new Float64Array(0);
+  private readonly gram = new GramCache();
+  /** Rows of A come in blocks of nearby directions (bucket of the unit's cell, BLOCK_GRID² a face): block k is rows bucketStart[k] … bucketStart[k+1]−1. */
+  private bucketStart = new Int32Array(1);
+  private bucketOfCell = new Int32Array(0);
+  /** Per column (canonical position), the row blocks where it has an entry (ascending), and as a mask. */
+  private columnBlocks: Int32Array[] = [];
+  private columnMask = new Uint8Array(0);
+  private readonly neighbours = new Int32Array(8);
 
   constructor(readonly mesh: TriangleMesh, material: SpecularMaterial, options: SpecularDesignOptions = {}) {
     this.assignment = new StrokeAssignment(mesh);
@@ -93,7 +157,6 @@ export class SpecularDesign {
     this.minimumFaceSize = options.faceSize ?? DEFAULT_SPECULAR_FACE_SIZE;
     this.material = { ...material, specular: [...material.specular] } as SpecularMaterial;
     this.configureLobe();
-    this.grow(16);
   }
 
   /** Face size of the cube for the current lobe (at least the requested size). */
@@ -108,7 +171,12 @@ export class SpecularDesign {
 
   /** Painted vertices used as constraints (seen from their eye). */
   get paintedVertexCount(): number {
-    return this.activeCount;
+    return this.painted;
+  }
+
+  /** Cells of mirror directions the painted vertices occupy: the solve's unknowns (one light each). */
+  get cellCountInUse(): number {
+    return this.cellCount;
   }
 
   /** The specular strokes' painted vertices with their colours, in vertex order. */
@@ -117,8 +185,8 @@ export class SpecularDesign {
   }
 
   /**
-   * Replaces every stroke (only specular ones are used): rebuilds assignment and matrices —
-   * unless only colours changed (a recoloured stroke), which needs no more than a new solve.
+   * Replaces every stroke (only specular ones are used): rebuilds assignment and cells — unless
+   * only colours changed (a recoloured stroke), which needs no more than a new solve.
    */
   setStrokes(strokes: readonly Stroke[]): void {
     if (strokes.length === this.strokes.length && strokes.every((s, k) => sameGeometry(s, this.strokes[k]))) {
@@ -127,7 +195,7 @@ export class SpecularDesign {
     }
     this.strokes = [...strokes];
     this.assignment.clear();
-    this.resetSlots();
+    this.reset();
     this.strokes.forEach((stroke, index) => {
       if (stroke.kind === 'specular') {
         this.checkEye(stroke);
@@ -165,7 +233,7 @@ export class SpecularDesign {
     this.material = { ...material, specular: [...material.specular] } as SpecularMaterial;
     if (!lobeChanged) return;
     this.configureLobe();
-    this.resetSlots();
+    this.reset();
     const owner = this.assignment.owner;
     for (let v = 0; v < owner.length; v++) if (owner[v] >= 0) this.place(v);
   }
@@ -176,61 +244,55 @@ export class SpecularDesign {
    * solves from scratch, exactly as a fresh design of the same strokes does (for exports that
    * must match the command line light for light — the fit is the same either way).
    */
-  solve(rotation: Quaternion, options: { warmStart?: boolean } = {}): SpecularLighting {
+  solve(rotation: Quaternion, options: { warmStart?: boolean; passes?: number } = {}): SpecularLighting {
     const warm = options.warmStart ?? true;
-    const C = this.capacity;
-    // Slots in vertex order, so the solve sees the same problem however the strokes were edited.
-    const slots = Array.from(this.activeList.subarray(0, this.activeCount)).sort((a, b) => this.vertexOfSlot[a] - this.vertexOfSlot[b]);
-    const k = slots.length;
+    this.refresh(!warm);
+    const n = this.order.length;
     const ks = this.material.specular;
-    // The k × k system in vertex order, column-major.
-    const A = new Float64Array(k * k);
-    for (let b = 0; b < k; b++) {
-      const column = slots[b] * C;
-      for (let a = 0; a < k; a++) A[b * k + a] = this.G[column + slots[a]];
-    }
-    // Targets per channel in units of k_s: colour / k_s (rows already carry g).
-    const targets = new Float64Array(3 * k);
-    for (let a = 0; a < k; a++) {
-      const color = this.strokes[this.strokeOfSlot[slots[a]]].color;
-      for (let c = 0; c < 3; c++) targets[3 * a + c] = ks[c] > 0 ? color[c] / ks[c] : 0;
-    }
-    const solution = new Float64Array(3 * k);
-    const b = new Float64Array(k);
-    const initial = new Float64Array(k);
+    const solution = new Float64Array(3 * n);
+    const targets = this.cellTargets();
     let reference = -1;
     for (let c = 0; c < 3; c++) {
       if (!(ks[c] > 0)) continue;
-      const scale = reference >= 0 ? proportion(targets, reference, c, k) : -1;
+      const scale = reference >= 0 ? proportion(targets, reference, c, n) : -1;
       if (scale >= 0) {
         // Proportional targets (a grey or single-colour design) have proportional solutions.
-        for (let a = 0; a < k; a++) solution[3 * a + c] = scale * solution[3 * a + reference];
+        for (let p = 0; p < n; p++) solution[3 * p + c] = scale * solution[3 * p + reference];
         continue;
       }
-      for (let a = 0; a < k; a++) {
-        b[a] = targets[3 * a + c];
-        initial[a] = warm ? this.weights[3 * slots[a] + c] : 0;
-      }
-      const { x } = nnlsColumns(A, k, k, b, { initial });
-      for (let a = 0; a < k; a++) solution[3 * a + c] = x[a];
+      const x = this.solveChannel(targets, c, warm, options.passes);
+      for (let p = 0; p < n; p++) solution[3 * p + c] = x[p];
       if (reference < 0) reference = c;
     }
     this.weights.fill(0);
-    for (let a = 0; a < k; a++) for (let c = 0; c < 3; c++) this.weights[3 * slots[a] + c] = solution[3 * a + c];
+    for (let p = 0; p < n; p++) for (let c = 0; c < 3; c++) this.weights[3 * this.order[p] + c] = solution[3 * p + c];
 
-    // The cube: every light's footprint times its intensity.
+    // The cube: every light's footprint times its intensity; and the lights' source-level
+    // powers in double precision, for the fit.
     const cube = createCubeMap(this.faceSize);
+    const power = new Map<number, number>();
+    const powers: number[] = [];
     let lightCount = 0;
-    for (let a = 0; a < k; a++) {
-      const wr = solution[3 * a], wg = solution[3 * a + 1], wb = solution[3 * a + 2];
+    for (let p = 0; p < n; p++) {
+      const wr = solution[3 * p], wg = solution[3 * p + 1], wb = solution[3 * p + 2];
       if (wr === 0 && wg === 0 && wb === 0) continue;
       lightCount++;
-      const fp = this.footprints[slots[a]]!;
+      const cell = this.order[p];
+      const fp = this.lightFootprint(cell);
       for (let q = 0; q < fp.texels.length; q++) {
-        const p = 3 * fp.texels[q], b = fp.radiance[q];
-        cube.data[p] += wr * b;
-        cube.data[p + 1] += wg * b;
-        cube.data[p + 2] += wb * b;
+        const t = 3 * fp.texels[q], b = fp.radiance[q];
+        cube.data[t] += wr * b;
+        cube.data[t + 1] += wg * b;
+        cube.data[t + 2] += wb * b;
+      }
+      const sfp = this.sourceFootprints[cell]!;
+      for (let q = 0; q < sfp.texels.length; q++) {
+        let at = power.get(sfp.texels[q]);
+        if (at === undefined) { at = powers.length; power.set(sfp.texels[q], at); powers.push(0, 0, 0); }
+        const share = sfp.fractions[q];
+        powers[at] += wr * share;
+        powers[at + 1] += wg * share;
+        powers[at + 2] += wb * share;
       }
     }
     const material = { ...this.material, specular: [...ks] } as SpecularMaterial;
@@ -240,7 +302,7 @@ export class SpecularDesign {
       material,
       rotation: [rotation[0], rotation[1], rotation[2], rotation[3]],
       lightCount,
-      fit: this.fitOf(slots, A, solution),
+      fit: this.fitOf(power, powers, options.passes !== undefined),
     };
   }
 
@@ -254,6 +316,11 @@ export class SpecularDesign {
     this.kernel = lobeKernel(lobe);
     this.viewScale = viewScaleFunction(lobe);
     this.levelDirections = cubeTexelDirections(this.levelSize);
+    this.coarse = cellFaceSize(lobe, 2 * CELL_FRACTION);
+    this.cells = 2 * this.coarse;
+    this.conflictCos = Math.cos(CONFLICT_ANGLE * lobeHalfMaxAngle(lobe));
+    this.sourceUse = new Int32Array(6 * this.level * this.level);
+    this.krow = new Float64Array(6 * this.level * this.level);
   }
 
   private checkEye(stroke: Stroke): void {
@@ -269,46 +336,82 @@ export class SpecularDesign {
     for (const v of changed) this.place(v);
   }
 
-  private resetSlots(): void {
+  /** Forgets every painted vertex, cell and light (the assignment stays). */
+  private reset(): void {
     this.slotOfVertex.fill(-1);
-    this.active.fill(0);
-    this.G.fill(0);
-    this.weights.fill(0);
+    this.unseen.fill(0);
+    this.freeSlots = [];
+    for (let s = this.vertexOfSlot.length - 1; s >= 0; s--) this.freeSlots.push(s);
+    this.painted = 0;
+    this.fineMembers.clear();
+    this.coarseCount.clear();
+    this.dirtyCoarse.clear();
+    this.flippedFine.clear();
+    this.unitsOfCoarse.clear();
+    this.cellOfTexel.clear();
+    this.members = this.members.map(() => []);
     this.footprints.fill(null);
     this.sourceFootprints.fill(null);
-    this.free = [];
-    for (let s = this.capacity - 1; s >= 0; s--) this.free.push(s);
-    this.activeCount = 0;
-    this.unseen.fill(0);
+    this.lightKind.fill(0);
+    this.weights.fill(0);
+    this.freeCells = [];
+    for (let c = this.texelOfCell.length - 1; c >= 0; c--) this.freeCells.push(c);
+    this.cellCount = 0;
+    this.changed.clear();
+    this.sourceUse.fill(0);
+    this.sourceListStale = true;
+    this.order = new Int32Array(0);
+    this.position.fill(-1);
+    this.A = new Float64Array(0);
+    this.gram.clear();
   }
 
-  private grow(capacity: number): void {
-    const old = this.capacity;
-    const resize = <T extends Float64Array | Int32Array | Uint8Array>(a: T, per: number): T => {
+  private growSlots(): void {
+    const old = this.vertexOfSlot.length;
+    const capacity = Math.max(64, 2 * old);
+    const grow = <T extends Float64Array | Int32Array>(a: T, per: number): T => {
       const b = new (a.constructor as { new (n: number): T })(capacity * per);
       b.set(a);
       return b;
     };
-    this.vertexOfSlot = resize(this.vertexOfSlot, 1);
-    this.strokeOfSlot = resize(this.strokeOfSlot, 1);
-    this.active = resize(this.active, 1);
-    this.rho = resize(this.rho, 3);
-    this.g = resize(this.g, 1);
-    this.weights = resize(this.weights, 3);
-    this.activeList = resize(this.activeList, 1);
-    this.positionInList = resize(this.positionInList, 1);
-    const G = new Float64Array(capacity * capacity);
-    for (let j = 0; j < old; j++) G.set(this.G.subarray(j * old, (j + 1) * old), j * capacity);
-    this.G = G;
-    for (let s = capacity - 1; s >= old; s--) this.free.push(s);
-    this.footprints.length = capacity;
-    this.sourceFootprints.length = capacity;
-    this.footprints.fill(null, old);
-    this.sourceFootprints.fill(null, old);
-    this.capacity = capacity;
+    this.vertexOfSlot = grow(this.vertexOfSlot, 1);
+    this.strokeOfSlot = grow(this.strokeOfSlot, 1);
+    this.fineOfSlot = grow(this.fineOfSlot, 1);
+    this.rho = grow(this.rho, 3);
+    this.g = grow(this.g, 1);
+    this.g2 = grow(this.g2, 1);
+    for (let s = capacity - 1; s >= old; s--) this.freeSlots.push(s);
   }
 
-  /** Vertex v's owner is (now) assignment.owner[v]: create, update or retire its slot. */
+  private growCells(): void {
+    const old = this.texelOfCell.length;
+    const capacity = Math.max(64, 2 * old);
+    const grow = <T extends Float64Array | Int32Array>(a: T, per: number, fill = 0): T => {
+      const b = new (a.constructor as { new (n: number): T })(capacity * per);
+      if (fill !== 0) b.fill(fill);
+      b.set(a);
+      return b;
+    };
+    this.texelOfCell = grow(this.texelOfCell, 1);
+    this.cellWeight = grow(this.cellWeight, 1);
+    this.rowDirection = grow(this.rowDirection, 3);
+    this.lightDirection = grow(this.lightDirection, 3);
+    this.behind = grow(this.behind, 1);
+    this.bucketOfCell = grow(this.bucketOfCell, 1);
+    this.weights = grow(this.weights, 3);
+    const kind = new Uint8Array(capacity);
+    kind.set(this.lightKind);
+    this.lightKind = kind;
+    this.position = grow(this.position, 1, -1);
+    for (let c = old; c < capacity; c++) {
+      this.members.push([]);
+      this.footprints.push(null);
+      this.sourceFootprints.push(null);
+    }
+    for (let c = capacity - 1; c >= old; c--) this.freeCells.push(c);
+  }
+
+  /** Vertex v's owner is (now) assignment.owner[v]: create, move or retire its constraint. */
   private place(v: number): void {
     const owner = this.assignment.owner[v];
     const had = this.slotOfVertex[v];
@@ -327,98 +430,552 @@ export class SpecularDesign {
     }
     let s = had;
     if (s < 0) {
-      if (this.free.length === 0) this.grow(2 * this.capacity);
-      s = this.free.pop()!;
+      if (this.freeSlots.length === 0) this.growSlots();
+      s = this.freeSlots.pop()!;
       this.slotOfVertex[v] = s;
       this.vertexOfSlot[s] = v;
+      this.fineOfSlot[s] = -1;
+      this.painted++;
     }
     this.strokeOfSlot[s] = owner;
     this.rho.set(this.mirror, 3 * s);
-    this.g[s] = this.viewScale(mu);
-    const fp = lightFootprint(this.faceSize, this.mirror[0], this.mirror[1], this.mirror[2], this.radius);
-    this.footprints[s] = fp;
-    this.sourceFootprints[s] = sourceFootprint(fp, this.faceSize, this.levelSize);
-    this.refreshSlot(s);
-  }
-
-  /** G_ij = g_i Σ_u p_ju K(ρ_i · d_u). */
-  private entry(i: number, j: number): number {
-    const fp = this.sourceFootprints[j]!;
-    const d = this.levelDirections;
-    const x = this.rho[3 * i], y = this.rho[3 * i + 1], z = this.rho[3 * i + 2];
-    let sum = 0;
-    for (let q = 0; q < fp.texels.length; q++) {
-      const t = 3 * fp.texels[q];
-      sum += fp.fractions[q] * this.kernel(x * d[t] + y * d[t + 1] + z * d[t + 2]);
+    const g = this.viewScale(mu);
+    this.g[s] = g;
+    this.g2[s] = g * g;
+    const fine = cellOfDirection(this.cells, this.mirror[0], this.mirror[1], this.mirror[2]);
+    const before = this.fineOfSlot[s];
+    if (before !== fine) {
+      if (before >= 0) this.leaveFine(before, s);
+      let list = this.fineMembers.get(fine);
+      if (!list) {
+        list = [];
+        this.fineMembers.set(fine, list);
+        this.flippedFine.add(fine);
+      }
+      list.push(s);
+      this.fineOfSlot[s] = fine;
+      const coarse = coarseCellOf(this.cells, fine);
+      const count = (this.coarseCount.get(coarse) ?? 0) + 1;
+      this.coarseCount.set(coarse, count);
+      if (count === 1) this.coarseFlipped(coarse);
     }
-    return this.g[i] * sum;
+    this.dirtyCoarse.add(coarseCellOf(this.cells, fine));
   }
 
-  /** Slot s's row and column of G changed (or s is new): recompute them. O(k·footprint). */
-  private refreshSlot(s: number): void {
-    const C = this.capacity;
-    const G = this.G;
-    if (!this.active[s]) this.activate(s);
-    const list = this.activeList, k = this.activeCount;
-    for (let a = 0; a < k; a++) {
-      const i = list[a];
-      G[s * C + i] = this.entry(i, s); // light s seen at painted vertex i
-      G[i * C + s] = this.entry(s, i); // light i seen at painted vertex s
+  /** Slot s leaves fine cell `fine`. */
+  private leaveFine(fine: number, s: number): void {
+    const list = this.fineMembers.get(fine)!;
+    const at = list.indexOf(s);
+    list[at] = list[list.length - 1];
+    list.pop();
+    if (list.length === 0) {
+      this.fineMembers.delete(fine);
+      this.flippedFine.add(fine);
     }
+    const coarse = coarseCellOf(this.cells, fine);
+    const count = this.coarseCount.get(coarse)! - 1;
+    if (count === 0) {
+      this.coarseCount.delete(coarse);
+      this.coarseFlipped(coarse);
+    } else {
+      this.coarseCount.set(coarse, count);
+    }
+    this.dirtyCoarse.add(coarse);
   }
 
-  private activate(s: number): void {
-    this.active[s] = 1;
-    this.positionInList[s] = this.activeCount;
-    this.activeList[this.activeCount++] = s;
+  /** A coarse cell filled or emptied: it and its neighbours may change between interior and edge. */
+  private coarseFlipped(coarse: number): void {
+    this.dirtyCoarse.add(coarse);
+    const count = cellNeighbours(this.coarse, coarse, this.neighbours);
+    for (let k = 0; k < count; k++) this.dirtyCoarse.add(this.neighbours[k]);
   }
 
   private retire(s: number): void {
-    const C = this.capacity;
-    const list = this.activeList, k = this.activeCount;
-    for (let a = 0; a < k; a++) {
-      const t = list[a];
-      this.G[t * C + s] = 0;
-      this.G[s * C + t] = 0;
-    }
-    const p = this.positionInList[s];
-    const lastSlot = list[k - 1];
-    list[p] = lastSlot;
-    this.positionInList[lastSlot] = p;
-    this.activeCount = k - 1;
-    this.active[s] = 0;
+    this.leaveFine(this.fineOfSlot[s], s);
     this.slotOfVertex[this.vertexOfSlot[s]] = -1;
-    this.weights.fill(0, 3 * s, 3 * s + 3);
-    this.footprints[s] = null;
-    this.sourceFootprints[s] = null;
-    this.free.push(s);
+    this.fineOfSlot[s] = -1;
+    this.freeSlots.push(s);
+    this.painted--;
   }
 
-  private fitOf(slots: number[], A: Float64Array, solution: Float64Array): SpecularFit {
-    const ks = this.material.specular;
-    const k = slots.length;
-    const shaded = new Float64Array(3 * k);
-    for (let b = 0; b < k; b++) {
-      for (let c = 0; c < 3; c++) {
-        const w = solution[3 * b + c];
-        if (w === 0) continue;
-        for (let a = 0; a < k; a++) shaded[3 * a + c] += A[b * k + a] * w;
+  /** Whether a coarse cell and its eight neighbours all hold paint (an interior cell: one unit). */
+  private interior(coarse: number): boolean {
+    if (!this.coarseCount.has(coarse)) return false;
+    const count = cellNeighbours(this.coarse, coarse, this.neighbours);
+    if (count < 8) return false;
+    for (let k = 0; k < count; k++) if (!this.coarseCount.has(this.neighbours[k])) return false;
+    return true;
+  }
+
+  /** The unit of `key`, made if new. */
+  private unitOf(key: number): number {
+    let cell = this.cellOfTexel.get(key);
+    if (cell === undefined) {
+      if (this.freeCells.length === 0) this.growCells();
+      cell = this.freeCells.pop()!;
+      this.cellOfTexel.set(key, cell);
+      this.texelOfCell[cell] = key;
+      this.members[cell] = [];
+      this.cellCount++;
+      const fineCount = 6 * this.cells * this.cells;
+      const centres = key < fineCount ? cubeTexelDirections(this.cells) : cubeTexelDirections(this.coarse);
+      const t = 3 * (key < fineCount ? key : key - fineCount);
+      this.bucketOfCell[cell] = cellOfDirection(BLOCK_GRID, centres[t], centres[t + 1], centres[t + 2]);
+    }
+    return cell;
+  }
+
+  /** Works out again the units of the coarse cells painting touched: their members, made or emptied. */
+  private refreshUnits(): void {
+    const children = new Int32Array(4);
+    const fineCount = 6 * this.cells * this.cells;
+    for (const coarse of this.dirtyCoarse) {
+      const wanted: number[] = [];
+      const n = fineCellsOf(this.coarse, coarse, children);
+      if (this.interior(coarse)) {
+        const unit = this.unitOf(fineCount + coarse);
+        const list: number[] = [];
+        for (let k = 0; k < n; k++) { const m = this.fineMembers.get(children[k]); if (m) for (const s of m) list.push(s); }
+        this.members[unit] = list;
+        wanted.push(unit);
+      } else {
+        for (let k = 0; k < n; k++) {
+          const m = this.fineMembers.get(children[k]);
+          if (!m) continue;
+          const unit = this.unitOf(children[k]);
+          this.members[unit] = m.slice();
+          wanted.push(unit);
+        }
+      }
+      for (const unit of this.unitsOfCoarse.get(coarse) ?? []) {
+        if (!wanted.includes(unit)) { this.members[unit] = []; this.changed.add(unit); }
+      }
+      for (const unit of wanted) this.changed.add(unit);
+      if (wanted.length > 0) this.unitsOfCoarse.set(coarse, wanted);
+      else this.unitsOfCoarse.delete(coarse);
+    }
+    this.dirtyCoarse.clear();
+  }
+
+  /**
+   * The light of `cell` along lightDirection: a lone painted point keeps the footprint light of
+   * lightFootprint.ts exactly where it reflects (kind 1, as one light per painted point would);
+   * a cell of several gets the bilinear source-level light (kind 2). Kind 0 removes the light.
+   */
+  private setLight(cell: number, kind: number): void {
+    const old = this.sourceFootprints[cell];
+    if (old) for (let q = 0; q < old.texels.length; q++) if (--this.sourceUse[old.texels[q]] === 0) this.sourceListStale = true;
+    this.lightKind[cell] = kind;
+    this.footprints[cell] = null;
+    this.sourceFootprints[cell] = null;
+    if (kind === 0) return;
+    const lx = this.lightDirection[3 * cell], ly = this.lightDirection[3 * cell + 1], lz = this.lightDirection[3 * cell + 2];
+    let source: SourceFootprint;
+    if (kind === 1) {
+      const footprint = lightFootprint(this.faceSize, lx, ly, lz, this.radius);
+      this.footprints[cell] = footprint;
+      source = sourceFootprint(footprint, this.faceSize, this.levelSize);
+    } else {
+      source = bilinearSourceFootprint(this.levelSize, lx, ly, lz);
+    }
+    this.sourceFootprints[cell] = source;
+    const d = this.levelDirections;
+    let widest = 1;
+    for (let q = 0; q < source.texels.length; q++) {
+      const t = source.texels[q];
+      if (this.sourceUse[t]++ === 0) this.sourceListStale = true;
+      widest = Math.min(widest, lx * d[3 * t] + ly * d[3 * t + 1] + lz * d[3 * t + 2]);
+    }
+    // The farthest source texel is at angle ε = acos(widest) from ℓ; a row at 90° + ε or more from
+    // ℓ sees every one of them at or behind 90°, where K = 0. −sin ε = −√(1 − cos²ε), less a margin.
+    this.behind[cell] = -Math.sqrt(Math.max(0, 1 - widest * widest)) - 1e-9;
+  }
+
+  /** The light's full-resolution picture (made when first needed, kept with the light). */
+  private lightFootprint(cell: number): LightFootprint {
+    let footprint = this.footprints[cell];
+    if (!footprint) {
+      const at = 3 * cell;
+      const pictureRadius = Math.max(this.radius, 1.5 * texelAngle(this.levelSize));
+      footprint = sourceLightPicture(this.sourceFootprints[cell]!, this.faceSize, this.levelSize,
+        this.lightDirection[at], this.lightDirection[at + 1], this.lightDirection[at + 2], pictureRadius);
+      this.footprints[cell] = footprint;
+    }
+    return footprint;
+  }
+
+  /**
+   * Brings cells, lights and A up to date with the painted vertices. `cold`: forget cached Gram
+   * entries, so the solve is the one a fresh design of the same strokes makes.
+   */
+  private refresh(cold: boolean): void {
+    this.refreshUnits();
+    const occupied = (texel: number) => this.fineMembers.has(texel);
+    const fineCount = 6 * this.cells * this.cells;
+    const removed: number[] = [];
+    const created: number[] = [];
+    const rows = new Set<number>();
+    const lights = new Set<number>();
+    for (const cell of this.changed) {
+      const list = this.members[cell];
+      if (list.length === 0) {
+        removed.push(cell);
+        continue;
+      }
+      // Members in vertex order, so sums and ties do not depend on the painting order.
+      list.sort((a, b) => this.vertexOfSlot[a] - this.vertexOfSlot[b]);
+      let w = 0, x = 0, y = 0, z = 0;
+      for (const s of list) {
+        const g2 = this.g2[s];
+        w += g2;
+        x += g2 * this.rho[3 * s]; y += g2 * this.rho[3 * s + 1]; z += g2 * this.rho[3 * s + 2];
+      }
+      const l = Math.hypot(x, y, z);
+      this.cellWeight[cell] = w;
+      this.rowDirection[3 * cell] = x / l; this.rowDirection[3 * cell + 1] = y / l; this.rowDirection[3 * cell + 2] = z / l;
+      rows.add(cell);
+      lights.add(cell);
+      if (this.position[cell] < 0) created.push(cell);
+    }
+    this.changed.clear();
+    // Fine cells that filled or emptied move their neighbours' edges.
+    for (const fine of this.flippedFine) {
+      const count = cellNeighbours(this.cells, fine, this.neighbours);
+      for (let k = 0; k < count; k++) {
+        const c = this.cellOfTexel.get(this.neighbours[k]);
+        if (c !== undefined && this.members[c].length > 0) lights.add(c);
       }
     }
-    let sq = 0, maxError = 0, maxExcess = 0;
-    for (let a = 0; a < k; a++) {
-      const color = this.strokes[this.strokeOfSlot[slots[a]]].color;
-      for (let c = 0; c < 3; c++) {
-        const err = ks[c] * shaded[3 * a + c] - (ks[c] > 0 ? color[c] : 0);
-        sq += err * err;
-        maxError = Math.max(maxError, Math.abs(err));
-        maxExcess = Math.max(maxExcess, err);
+    this.flippedFine.clear();
+    const columns = new Set<number>(created);
+    const direction = new Float64Array(3);
+    for (const cell of lights) {
+      const key = this.texelOfCell[cell];
+      if (key < fineCount) {
+        cellLightDirection(this.cells, key, this.members[cell], this.rho, this.g2, occupied, this.neighbours, direction);
+      } else {
+        // An interior coarse cell: paint all round, its light at the centroid.
+        direction[0] = this.rowDirection[3 * cell]; direction[1] = this.rowDirection[3 * cell + 1]; direction[2] = this.rowDirection[3 * cell + 2];
       }
+      const at = 3 * cell;
+      const kind = this.members[cell].length === 1 ? 1 : 2;
+      if (this.lightKind[cell] === kind && direction[0] === this.lightDirection[at] && direction[1] === this.lightDirection[at + 1] && direction[2] === this.lightDirection[at + 2]) continue;
+      this.lightDirection.set(direction, at);
+      this.setLight(cell, kind);
+      columns.add(cell);
+    }
+    for (const cell of removed) {
+      this.setLight(cell, 0);
+      this.cellOfTexel.delete(this.texelOfCell[cell]);
+      this.weights.fill(0, 3 * cell, 3 * cell + 3);
+      this.cellCount--;
+    }
+    // The Gram cache is corrected row by row below: keep it to the lights that are on (the next
+    // solve starts from them), so a correction costs |P|² a changed row.
+    if (cold) this.gram.clear();
+    else this.gram.retain((cell) => this.weights[3 * cell] > 0 || this.weights[3 * cell + 1] > 0 || this.weights[3 * cell + 2] > 0);
+    this.updateMatrix(rows, columns, created, removed, cold);
+    for (const cell of removed) this.freeCells.push(cell);
+  }
+
+  /** A_rd for row cell r and light cell d, directly. */
+  private entry(r: number, d: number): number {
+    const at = 3 * r;
+    const x = this.rowDirection[at], y = this.rowDirection[at + 1], z = this.rowDirection[at + 2];
+    const l = this.lightDirection;
+    if (x * l[3 * d] + y * l[3 * d + 1] + z * l[3 * d + 2] <= this.behind[d]) return 0;
+    const { texels, fractions } = this.sourceFootprints[d]!;
+    const dirs = this.levelDirections, kernel = this.kernel;
+    let sum = 0;
+    for (let q = 0; q < texels.length; q++) {
+      const t = 3 * texels[q];
+      sum += fractions[q] * kernel(x * dirs[t] + y * dirs[t + 1] + z * dirs[t + 2]);
+    }
+    return Math.sqrt(this.cellWeight[r]) * sum;
+  }
+
+  /** Row r of A over every light, from K at each used source texel (the same sums as entry()). */
+  private fillRow(r: number, A: Float64Array, n: number, at: number): void {
+    if (this.sourceListStale) {
+      let count = 0;
+      for (let t = 0; t < this.sourceUse.length; t++) if (this.sourceUse[t] > 0) count++;
+      this.sourceList = new Int32Array(count);
+      count = 0;
+      for (let t = 0; t < this.sourceUse.length; t++) if (this.sourceUse[t] > 0) this.sourceList[count++] = t;
+      this.sourceListStale = false;
+    }
+    const x = this.rowDirection[3 * r], y = this.rowDirection[3 * r + 1], z = this.rowDirection[3 * r + 2];
+    const dirs = this.levelDirections, kernel = this.kernel, krow = this.krow, list = this.sourceList;
+    for (let k = 0; k < list.length; k++) {
+      const t = list[k];
+      krow[t] = kernel(x * dirs[3 * t] + y * dirs[3 * t + 1] + z * dirs[3 * t + 2]);
+    }
+    const root = Math.sqrt(this.cellWeight[r]);
+    const l = this.lightDirection, order = this.order;
+    for (let p = 0; p < n; p++) {
+      const d = order[p];
+      if (x * l[3 * d] + y * l[3 * d + 1] + z * l[3 * d + 2] <= this.behind[d]) { A[p * n + at] = 0; continue; }
+      const { texels, fractions } = this.sourceFootprints[d]!;
+      let sum = 0;
+      for (let q = 0; q < texels.length; q++) sum += fractions[q] * krow[texels[q]];
+      A[p * n + at] = root * sum;
+    }
+  }
+
+  /**
+   * New rows for `rows`, new columns for `columns` (lights that moved or appeared), cells
+   * `created` and `removed`: A in the new canonical order, and the Gram cache corrected.
+   */
+  private updateMatrix(rows: Set<number>, columns: Set<number>, created: number[], removed: number[], cold: boolean): void {
+    const oldOrder = this.order, oldN = oldOrder.length, oldA = this.A;
+    const structural = created.length > 0 || removed.length > 0;
+    let order = oldOrder;
+    if (structural) {
+      const live: number[] = [];
+      for (const cell of this.cellOfTexel.values()) live.push(cell);
+      live.sort((a, b) => this.bucketOfCell[a] - this.bucketOfCell[b] || this.texelOfCell[a] - this.texelOfCell[b]);
+      order = Int32Array.from(live);
+      const start = new Int32Array(6 * BLOCK_GRID * BLOCK_GRID + 1);
+      for (const cell of live) start[this.bucketOfCell[cell] + 1]++;
+      for (let k = 0; k + 1 < start.length; k++) start[k + 1] += start[k];
+      this.bucketStart = start;
+    }
+    const n = order.length;
+    // The Gram cache: correct it row by row where few rows changed, else start it afresh.
+    const changedRows = rows.size + removed.length;
+    const gramKeys = this.gram.members();
+    // (a correction costs |keys|² a row, recomputing the entries about n·|keys|²/2)
+    const correct = this.gram.size > 0 && changedRows > 0 && changedRows < n / 2;
+    if (!correct && changedRows > 0) this.gram.clear();
+    const corrected: number[] = correct ? [...rows, ...removed] : [];
+    const before = corrected.map((cell) => this.gramRow(oldA, oldN, this.position, cell, gramKeys.keys));
+
+    let A = oldA;
+    if (structural) {
+      A = new Float64Array(n * n);
+      const rowFrom = new Int32Array(n);
+      for (let p = 0; p < n; p++) {
+        const cell = order[p];
+        rowFrom[p] = rows.has(cell) ? -1 : this.position[cell];
+      }
+      for (let p = 0; p < n; p++) {
+        const cell = order[p];
+        const from = this.position[cell];
+        if (columns.has(cell) || from < 0) continue;
+        const src = from * oldN, dst = p * n;
+        for (let q = 0; q < n; q++) if (rowFrom[q] >= 0) A[dst + q] = oldA[src + rowFrom[q]];
+      }
+      for (const cell of removed) this.position[cell] = -1;
+      for (let p = 0; p < n; p++) this.position[order[p]] = p;
+      this.order = order;
+      this.A = A;
+    }
+    // Changed columns, in the rows that keep theirs; then the changed rows, whole.
+    for (const cell of columns) {
+      const p = this.position[cell];
+      for (let q = 0; q < n; q++) {
+        const r = order[q];
+        if (!rows.has(r)) A[p * n + q] = this.entry(r, cell);
+      }
+    }
+    for (const cell of rows) this.fillRow(cell, A, n, this.position[cell]);
+    if (structural || cold) {
+      this.refreshColumnBlocks(null);
+    } else {
+      this.refreshColumnBlocks(columns);
+      // A changed row may put entries in blocks a column had none in (extra blocks only add zeros).
+      const blocks = this.bucketStart.length - 1;
+      for (const cell of rows) {
+        const q = this.position[cell], block = this.bucketOfCell[cell];
+        for (let p = 0; p < n; p++) {
+          if (A[p * n + q] === 0 || this.columnMask[p * blocks + block]) continue;
+          this.columnMask[p * blocks + block] = 1;
+          this.columnBlocks[p] = Int32Array.from([...this.columnBlocks[p], block].sort((a, b) => a - b));
+        }
+      }
+    }
+
+    if (correct) {
+      corrected.forEach((cell, k) => {
+        const after = this.gramRow(A, n, this.position, cell, gramKeys.keys);
+        this.gram.rowUpdate(gramKeys.indices, before[k], after);
+      });
+    }
+    for (const cell of columns) this.gram.invalidate(cell);
+    for (const cell of removed) this.gram.release(cell);
+  }
+
+  /** Row `cell` of a matrix at the Gram keys' columns (0 where either is not in it). */
+  private gramRow(A: Float64Array, n: number, position: Int32Array, cell: number, keys: Int32Array): Float64Array {
+    const out = new Float64Array(keys.length);
+    const r = position[cell];
+    if (r < 0 || r >= n) return out;
+    for (let k = 0; k < keys.length; k++) {
+      const p = position[keys[k]];
+      if (p >= 0 && p < n) out[k] = A[p * n + r];
+    }
+    return out;
+  }
+
+  /** Per cell (canonical order) Σ g_i t_i / √W_c per channel, t_i = colour_i / k_s: the right-hand side. */
+  private cellTargets(): Float64Array {
+    const n = this.order.length;
+    const ks = this.material.specular;
+    const b = new Float64Array(3 * n);
+    for (let p = 0; p < n; p++) {
+      const cell = this.order[p];
+      let r = 0, g = 0, bl = 0;
+      for (const s of this.members[cell]) {
+        const color = this.strokes[this.strokeOfSlot[s]].color;
+        const gi = this.g[s];
+        r += gi * color[0]; g += gi * color[1]; bl += gi * color[2];
+      }
+      const root = Math.sqrt(this.cellWeight[cell]);
+      b[3 * p] = ks[0] > 0 ? r / ks[0] / root : 0;
+      b[3 * p + 1] = ks[1] > 0 ? g / ks[1] / root : 0;
+      b[3 * p + 2] = ks[2] > 0 ? bl / ks[2] / root : 0;
+    }
+    return b;
+  }
+
+  /** Nonzero row blocks of every column of A (see bucketStart), after A changed. */
+  private refreshColumnBlocks(columns: Iterable<number> | null): void {
+    const n = this.order.length, A = this.A, start = this.bucketStart, blocks = start.length - 1;
+    if (this.columnMask.length < n * blocks) this.columnMask = new Uint8Array(Math.max(n * blocks, 2 * this.columnMask.length));
+    const update = (p: number) => {
+      const list: number[] = [];
+      const col = p * n, mask = p * blocks;
+      for (let k = 0; k < blocks; k++) {
+        let any = 0;
+        for (let q = start[k]; q < start[k + 1]; q++) if (A[col + q] !== 0) { any = 1; break; }
+        this.columnMask[mask + k] = any;
+        if (any) list.push(k);
+      }
+      this.columnBlocks[p] = Int32Array.from(list);
+    };
+    if (columns === null) {
+      this.columnBlocks = new Array(n);
+      for (let p = 0; p < n; p++) update(p);
+    } else {
+      for (const cell of columns) update(this.position[cell]);
+    }
+  }
+
+  /**
+   * The NNLS of one channel over the cells' lights; `passes` caps the gradient evaluations (a
+   * live update: the iterate is feasible and optimal on its passive set, and the next update
+   * goes on from it).
+   */
+  private solveChannel(targets: Float64Array, channel: number, warm: boolean, passes: number | undefined): Float64Array {
+    const n = this.order.length, A = this.A, order = this.order, gram = this.gram;
+    const start = this.bucketStart, blocks = start.length - 1, columnBlocks = this.columnBlocks, mask = this.columnMask;
+    const b = new Float64Array(n);
+    for (let p = 0; p < n; p++) b[p] = targets[3 * p + channel];
+    const f = new Float64Array(n);
+    for (let p = 0; p < n; p++) f[p] = blockDot(A, p * n, b, 0, columnBlocks[p], start);
+    const initial = new Float64Array(n);
+    if (warm) for (let p = 0; p < n; p++) initial[p] = this.weights[3 * order[p] + channel];
+    // Keep the Gram cache to the lights that start passive and a margin for those that enter.
+    let passive = 0;
+    for (let p = 0; p < n; p++) if (initial[p] > 0) passive++;
+    if (gram.size > 2 * passive + 256) gram.retain((cell) => this.weights[3 * cell + channel] > 0);
+    const residual = new Float64Array(n);
+    const l = this.lightDirection, cos = this.conflictCos;
+    let fMax = 0;
+    for (let p = 0; p < n; p++) fMax = Math.max(fMax, Math.abs(f[p]));
+    const { x } = nnlsSystem({
+      n,
+      f,
+      entry(i, j) {
+        const ci = order[i], cj = order[j];
+        const cached = gram.get(ci, cj);
+        if (cached !== undefined) return cached;
+        // Only row blocks where both columns have entries: K is 0 behind each light.
+        let sum = 0;
+        const a = i * n, c = j * n, list = columnBlocks[i], other = j * blocks;
+        for (let k = 0; k < list.length; k++) {
+          const block = list[k];
+          if (!mask[other + block]) continue;
+          const end = start[block + 1];
+          for (let q = start[block]; q < end; q++) sum += A[a + q] * A[c + q];
+        }
+        gram.set(ci, cj, sum);
+        return sum;
+      },
+      gradient(x, w) {
+        residual.set(b);
+        for (let p = 0; p < n; p++) {
+          const xp = x[p];
+          if (xp === 0) continue;
+          const col = p * n, list = columnBlocks[p];
+          for (let k = 0; k < list.length; k++) {
+            const end = start[list[k] + 1];
+            for (let q = start[list[k]]; q < end; q++) residual[q] -= A[col + q] * xp;
+          }
+        }
+        for (let p = 0; p < n; p++) w[p] = blockDot(A, p * n, residual, 0, columnBlocks[p], start);
+      },
+      conflicts(i, j) {
+        const a = 3 * order[i], c = 3 * order[j];
+        return l[a] * l[c] + l[a + 1] * l[c + 1] + l[a + 2] * l[c + 2] > cos;
+      },
+    }, { initial, batch: Math.max(1, Math.round(n * BATCH_FRACTION)), maxIterations: passes, tolerance: TOLERANCE * fMax });
+    return x;
+  }
+
+  /**
+   * The fit at every painted vertex, in vertex order. `estimated`: each vertex is shaded at its
+   * cell's centroid (exact for a cell of one point, to first order in the cell's spread
+   * otherwise) — the shading of n cells instead of every painted vertex, for live updates.
+   */
+  private fitOf(power: Map<number, number>, powers: number[], estimated: boolean): SpecularFit {
+    const count = this.painted;
+    const rho = new Float64Array(3 * count), g = new Float64Array(count), color = new Float64Array(3 * count);
+    const slots = new Int32Array(count);
+    let k = 0;
+    for (let v = 0; v < this.slotOfVertex.length; v++) {
+      const s = this.slotOfVertex[v];
+      if (s < 0) continue;
+      slots[k] = s;
+      rho[3 * k] = this.rho[3 * s]; rho[3 * k + 1] = this.rho[3 * s + 1]; rho[3 * k + 2] = this.rho[3 * s + 2];
+      g[k] = this.g[s];
+      color.set(this.strokes[this.strokeOfSlot[s]].color, 3 * k);
+      k++;
+    }
+    const directions = new Float64Array(3 * power.size);
+    const d = this.levelDirections;
+    for (const [t, at] of power) {
+      directions[at] = d[3 * t]; directions[at + 1] = d[3 * t + 1]; directions[at + 2] = d[3 * t + 2];
+    }
+    const sources = { count: power.size, directions, power: Float64Array.from(powers) };
+    const shaded = new Float64Array(3 * count);
+    if (estimated) {
+      const n = this.order.length;
+      const centroids = new Float64Array(3 * n), atCells = new Float64Array(3 * n);
+      for (let p = 0; p < n; p++) centroids.set(this.rowDirection.subarray(3 * this.order[p], 3 * this.order[p] + 3), 3 * p);
+      shadeDirections(centroids, n, sources, this.kernel, atCells);
+      for (let i = 0; i < count; i++) {
+        const unit = this.unitOfSlot(slots[i]);
+        const p = 3 * this.position[unit];
+        shaded[3 * i] = atCells[p]; shaded[3 * i + 1] = atCells[p + 1]; shaded[3 * i + 2] = atCells[p + 2];
+      }
+    } else {
+      shadeDirections(rho, count, sources, this.kernel, shaded);
     }
     let unseen = 0;
     for (let v = 0; v < this.unseen.length; v++) unseen += this.unseen[v];
-    return { constrained: k, unseen, rmsError: k > 0 ? Math.sqrt(sq / (3 * k)) : 0, maxError, maxExcess };
+    const fit: SpecularFit = { constrained: count, unseen, ...fitOfShading({ count, rho, g, color }, shaded, this.material.specular) };
+    if (estimated) fit.estimated = true;
+    return fit;
   }
+
+  /** The unit (cell) painted slot s counts in. */
+  private unitOfSlot(s: number): number {
+    const fine = this.fineOfSlot[s];
+    const unit = this.cellOfTexel.get(fine);
+    return unit !== undefined ? unit : this.cellOfTexel.get(6 * this.cells * this.cells + coarseCellOf(this.cells, fine))!;
+  }
+
 }
 
 /** λ ≥ 0 with targets[·, c] = λ · targets[·, ref] to 1e-12, or −1 if the channels differ. */
@@ -469,4 +1026,14 @@ function grewVertexList(previous: Stroke, next: Stroke): boolean {
 function sameVector(a?: readonly number[], b?: readonly number[]): boolean {
   if (!a || !b) return a === b;
   return a.length === b.length && a.every((x, i) => x === b[i]);
+}
+
+/** Σ over the listed row blocks of a[ao + q] · b[bo + q]. */
+function blockDot(a: Float64Array, ao: number, b: Float64Array, bo: number, list: Int32Array, start: Int32Array): number {
+  let sum = 0;
+  for (let k = 0; k < list.length; k++) {
+    const end = start[list[k] + 1];
+    for (let q = start[list[k]]; q < end; q++) sum += a[ao + q] * b[bo + q];
+  }
+  return sum;
 }

@@ -15,6 +15,11 @@ export interface SpecularFit {
   maxError: number;
   /** Largest shaded − painted (how far a highlight exceeds its painted colour; ≥ 0). */
   maxExcess: number;
+  /**
+   * True when the errors were estimated (a live update: each vertex shaded at its cell of mirror
+   * directions, SpecularDesign.ts) rather than shaded at every painted vertex.
+   */
+  estimated?: boolean;
 }
 
 /** The specular half of a design, as the viewport and the exports use it. */

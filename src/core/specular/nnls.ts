@@ -14,6 +14,11 @@
 // at zero: the fit it could add is already available.
 // A warm start (the previous solution) begins with its positive entries passive, which is what
 // makes re-solving after a few more painted points cheap.
+// `batch` > 1 brings in up to that many variables per gradient evaluation (the largest gradients,
+// skipping any the problem says conflict with one already chosen), for problems whose gradient
+// is the expensive part; entering variables whose passive solution is not positive are dropped
+// again before the usual step, so every accepted step still lowers the objective and the result
+// meets the same optimality test.
 
 export interface NNLSOptions {
   /** A feasible starting point (entries ≤ 0 are taken as 0); its positive entries start passive. */
@@ -21,6 +26,8 @@ export interface NNLSOptions {
   /** Stop when no zero variable has gradient f − Hx above this (default 1e-11 · max |f|). */
   tolerance?: number;
   maxIterations?: number;
+  /** Most variables brought in per gradient evaluation (default 1, Lawson–Hanson's rule). */
+  batch?: number;
 }
 
 export interface NNLSResult {
@@ -34,7 +41,7 @@ export interface NNLSResult {
 }
 
 /** What the algorithm needs of the problem. */
-interface NormalSystem {
+export interface NormalSystem {
   n: number;
   /** f = Aᵀb. */
   f: ArrayLike<number>;
@@ -42,29 +49,43 @@ interface NormalSystem {
   entry(i: number, j: number): number;
   /** w = f − H x. */
   gradient(x: Float64Array, w: Float64Array): void;
+  /** With `batch`: true when i and j should not enter in the same step (e.g. nearly the same column). */
+  conflicts?(i: number, j: number): boolean;
 }
 
 const DEPENDENT_PIVOT = 1e-12;
 
 /** Cholesky factor L Lᵀ = H_PP of the passive variables, in the order they entered. */
 class PassiveFactor {
-  readonly L: Float64Array;
+  /** Row r at L[r·stride …], entries 0…r; the stride grows with the passive set. */
+  private L: Float64Array;
+  private stride: number;
   readonly order: Int32Array;
   k = 0;
   private readonly y: Float64Array;
 
   constructor(private readonly system: NormalSystem) {
     const n = system.n;
-    this.L = new Float64Array(n * n);
+    this.stride = Math.max(1, Math.min(n, 64));
+    this.L = new Float64Array(this.stride * this.stride);
     this.order = new Int32Array(n);
     this.y = new Float64Array(n);
   }
 
+  private widen(): void {
+    const stride = Math.min(this.system.n, 2 * this.stride);
+    const L = new Float64Array(stride * stride);
+    for (let r = 0; r < this.k; r++) L.set(this.L.subarray(r * this.stride, r * this.stride + r + 1), r * stride);
+    this.L = L;
+    this.stride = stride;
+  }
+
   /** Adds variable j; false (and nothing changes) if its column is numerically dependent. */
   append(j: number): boolean {
-    const { L, order, y, system } = this;
-    const n = system.n;
+    const { order, y, system } = this;
     const k = this.k;
+    if (k === this.stride) this.widen();
+    const L = this.L, n = this.stride;
     const diagonal = system.entry(j, j);
     let d = diagonal;
     for (let r = 0; r < k; r++) {
@@ -86,7 +107,7 @@ class PassiveFactor {
   /** Removes the variable at position p: delete row p, then rotate columns back to triangular. */
   remove(p: number): void {
     const { L, order } = this;
-    const n = this.system.n;
+    const n = this.stride;
     const k = this.k;
     for (let r = p; r < k - 1; r++) {
       order[r] = order[r + 1];
@@ -111,7 +132,7 @@ class PassiveFactor {
   /** z (by position) solving H_PP z = f_P. */
   solve(f: ArrayLike<number>, z: Float64Array): void {
     const { L, order } = this;
-    const n = this.system.n;
+    const n = this.stride;
     const k = this.k;
     for (let r = 0; r < k; r++) {
       let s = f[order[r]];
@@ -133,6 +154,7 @@ function solveNormalSystem(system: NormalSystem, options: NNLSOptions): NNLSResu
   for (let i = 0; i < n; i++) fMax = Math.max(fMax, Math.abs(f[i]));
   const tolerance = options.tolerance ?? 1e-11 * fMax;
   const maxIterations = options.maxIterations ?? 3 * n + 30;
+  const batch = Math.max(1, Math.floor(options.batch ?? 1));
   const x = new Float64Array(n);
   if (n === 0 || fMax === 0) return { x, iterations: 0, converged: true, rejected: 0 };
   const passive = new Uint8Array(n);
@@ -152,12 +174,38 @@ function solveNormalSystem(system: NormalSystem, options: NNLSOptions): NNLSResu
     }
   }
 
-  /** From feasible x, move to the passive least-squares solution, dropping what would go negative. */
-  const settle = (entering: number): void => {
-    for (let guard = 0; guard <= n + 1; guard++) {
+  /**
+   * From feasible x, move to the passive least-squares solution, dropping what would go negative.
+   * `best` is the entering variable with the largest gradient (−1: none entered).
+   */
+  const settle = (best: number): void => {
+    for (let guard = 0; guard <= 2 * n + 2; guard++) {
       const k = factor.k;
       if (k === 0) return;
       factor.solve(f, z);
+      // Entering variables (still at 0) whose passive solution is not positive cannot enter with
+      // the others: drop them. If that would drop every one of them, keep the best alone first
+      // (on its own its value is positive, up to rounding: Lawson & Hanson, lemma 23.17).
+      let entering = 0, failing = 0, bestFails = false;
+      for (let p = 0; p < k; p++) {
+        const i = factor.order[p];
+        if (x[i] !== 0) continue;
+        entering++;
+        if (z[p] <= 0) { failing++; if (i === best) bestFails = true; }
+      }
+      if (failing > 0) {
+        const keepBest = failing === entering && entering > 1 && bestFails;
+        for (let p = k - 1; p >= 0; p--) {
+          const i = factor.order[p];
+          if (x[i] !== 0) continue;
+          if (keepBest ? i !== best : z[p] <= 0) {
+            factor.remove(p);
+            passive[i] = 0;
+            blocked[i] = 1;
+          }
+        }
+        continue;
+      }
       let alpha = Infinity;
       let leaving = -1;
       for (let p = 0; p < k; p++) {
@@ -168,13 +216,6 @@ function solveNormalSystem(system: NormalSystem, options: NNLSOptions): NNLSResu
       }
       if (leaving < 0) {
         for (let p = 0; p < k; p++) x[factor.order[p]] = z[p];
-        return;
-      }
-      if (guard === 0 && factor.order[leaving] === entering && x[entering] === 0) {
-        // The entering variable cannot improve the fit (rounding): keep it out.
-        factor.remove(leaving);
-        passive[entering] = 0;
-        blocked[entering] = 1;
         return;
       }
       for (let p = 0; p < k; p++) {
@@ -196,23 +237,41 @@ function solveNormalSystem(system: NormalSystem, options: NNLSOptions): NNLSResu
 
   settle(-1);
   let iterations = 0, rejected = 0;
+  const chosen: number[] = [];
   while (iterations < maxIterations) {
-    // The most promising zero variable (largest gradient of −½‖Ax − b‖²) enters.
+    // The most promising zero variables (largest gradient of −½‖Ax − b‖²) enter.
     system.gradient(x, w);
-    let best = -1, bestW = tolerance;
-    for (let j = 0; j < n; j++) {
-      if (passive[j] || blocked[j]) continue;
-      if (w[j] > bestW) { bestW = w[j]; best = j; }
+    chosen.length = 0;
+    if (batch === 1) {
+      let best = -1, bestW = tolerance;
+      for (let j = 0; j < n; j++) {
+        if (passive[j] || blocked[j]) continue;
+        if (w[j] > bestW) { bestW = w[j]; best = j; }
+      }
+      if (best >= 0) chosen.push(best);
+    } else {
+      const open: number[] = [];
+      for (let j = 0; j < n; j++) if (!passive[j] && !blocked[j] && w[j] > tolerance) open.push(j);
+      open.sort((a, b) => w[b] - w[a] || a - b);
+      for (const j of open) {
+        if (chosen.length >= batch) break;
+        if (system.conflicts && chosen.some((i) => system.conflicts!(i, j))) continue;
+        chosen.push(j);
+      }
     }
-    if (best < 0) return { x, iterations, converged: true, rejected };
+    if (chosen.length === 0) return { x, iterations, converged: true, rejected };
     iterations++;
-    if (!factor.append(best)) {
-      blocked[best] = 1;
-      rejected++;
-      continue;
+    let best = -1;
+    for (const j of chosen) {
+      if (!factor.append(j)) {
+        blocked[j] = 1;
+        rejected++;
+        continue;
+      }
+      passive[j] = 1;
+      if (best < 0) best = j;
     }
-    passive[best] = 1;
-    settle(best);
+    if (best >= 0) settle(best);
   }
   return { x, iterations, converged: false, rejected };
 }
@@ -276,4 +335,10 @@ export function nnlsColumns(A: Float64Array, m: number, n: number, b: ArrayLike<
       }
     },
   }, options);
+}
+
+/** NNLS of a problem given by its normal system (entries and gradient on demand), e.g. one too large to form. */
+export function nnlsSystem(system: NormalSystem, options: NNLSOptions = {}): NNLSResult {
+  if (system.f.length < system.n) throw new RangeError(`nnls: f must be ${system.n} long`);
+  return solveNormalSystem(system, options);
 }
