@@ -1,9 +1,17 @@
-// Specular-brush benchmark: the time to update the specular cube map per painted stroke segment
-// while a highlight is being painted — extend the stroke's path (its new segment paints about
-// ten more vertices), re-solve the light intensities (warm-started NNLS) and rebuild the cube and
-// its source list — on the shared Stanford bunny (35,947 vertices; Stanford Computer Graphics
-// Laboratory) with 128² and 256² faces, starting from a stroke of about 200 painted vertices.
-// Also: a full rebuild of the same stroke, and `shade --eye`'s per-vertex specular evaluation.
+// Specular-brush benchmark: a broad sheen painted with one drag on the Stanford bunny (35,947
+// vertices; Stanford Computer Graphics Laboratory) — a path across the front with a wide brush
+// (radius 0.037 model units) that paints about 8,000 vertices its eye sees — with the default
+// Phong 20 and GGX 0.45 lobes and 128² faces:
+//   - the command line's solve: a fresh SpecularDesign, setStrokes, solve (exact fit included);
+//     wall time and the memory it holds (RSS and heap + array buffers, before → after);
+//   - a live drag painting the stroke point by point: per update, updateLastStroke + the app's
+//     live solve (SpecularEngine: LIVE_PASSES NNLS passes, fit estimated at the cells), median, p95
+//     and max; then the settling solve the app runs when the stroke ends;
+//   - the same against today's one-light-per-painted-point design, measured in the same run at
+//     the counts it can reach (its k × k matrix is 8k² bytes, and a solve at 8,000 takes minutes):
+//     the dense solve (denseSpecularSolve) on the 1,000 and 2,000 painted vertices nearest the
+//     stroke's middle, with both fits, and the old incremental design's live drag up to ~600
+//     painted vertices, next to the new design's drag over the same updates.
 //
 // Run alone: npx tsx bench/specular.ts
 import { readFileSync } from 'node:fs';
@@ -12,12 +20,19 @@ import { parseOBJ } from '../src/core/mesh/obj.ts';
 import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
 import type { Stroke, SurfacePoint, Vec3 } from '../src/core/formats/Session.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
+import { denseSpecularSolve } from '../src/core/specular/denseSpecularSolve.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
-import { specularRadianceFromSources } from '../src/core/specular/specularShading.ts';
-import { median } from './stats.ts';
+import type { SpecularFit } from '../src/core/specular/SpecularLighting.ts';
+import { LIVE_PASSES } from '../src/app/SpecularEngine.ts';
+import { DenseSpecularDesign } from './denseSpecularDesign.ts';
+import { median, percentile } from './stats.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
 const bunnyPath = fixturePath('meshes/stanford-bunny.obj');
+const RADIUS = 0.037;
+/** Today's design's live drag is measured with a narrow brush (about ten vertices a segment). */
+const NARROW_RADIUS = 0.006;
+const IDENTITY: [number, number, number, number] = [0, 0, 0, 1];
 
 /**
  * A horizontal path across the front of the mesh as seen from `eye`: at each step the
@@ -48,6 +63,17 @@ function frontPath(mesh: TriangleMesh, eye: Vec3, from: Vec3, to: Vec3, steps: n
   return path;
 }
 
+/** Resident and JavaScript-held (heap + array buffers) memory, MiB. */
+function memory(): { rss: number; held: number } {
+  const m = process.memoryUsage();
+  return { rss: m.rss / 2 ** 20, held: (m.heapUsed + m.arrayBuffers) / 2 ** 20 };
+}
+
+const percent = (x: number) => `${(100 * x).toFixed(2)}%`;
+const fitText = (fit: SpecularFit, painted: number) =>
+  `rms ${percent(fit.rmsError / painted)}, max ${percent(fit.maxError / painted)}, max excess ${percent(fit.maxExcess / painted)} of the painted radiance`;
+const ms = (x: number) => (x < 10 ? x.toFixed(1) : x.toFixed(0));
+
 export async function specularBench(log: (line: string) => void): Promise<void> {
   const start = performance.now();
   const mesh = parseOBJ(readFileSync(bunnyPath, 'utf8'), 'stanford-bunny.obj');
@@ -56,59 +82,101 @@ export async function specularBench(log: (line: string) => void): Promise<void> 
   for (let v = 0; v < V; v++) for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], mesh.positions[3 * v + k]); hi[k] = Math.max(hi[k], mesh.positions[3 * v + k]); }
   const c = [0, 1, 2].map((k) => (lo[k] + hi[k]) / 2);
   const eye: Vec3 = [c[0], c[1] + 0.05, c[2] + 0.4];
-  const path = frontPath(mesh, eye, [c[0] - 0.04, c[1] + 0.01, 0], [c[0] + 0.04, c[1] + 0.01, 0], 160);
-  const radius = 0.004;
-  const stroke = (points: number): Stroke => ({ id: 'shine', kind: 'specular', color: [2, 2, 2], eye, path: path.slice(0, points), radius });
+  const path = frontPath(mesh, eye, [c[0] - 0.06, c[1], 0], [c[0] + 0.06, c[1], 0], 240);
+  const PAINTED = 2;
+  const stroke = (points: number): Stroke => ({ id: 'sheen', kind: 'specular', color: [PAINTED, PAINTED, PAINTED], eye, path: path.slice(0, points), radius: RADIUS });
   const materials: SpecularMaterial[] = [
     { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] },
     { model: 'ggx', roughness: 0.45, specular: [0.5, 0.5, 0.5] },
   ];
-  log(`bunny: ${V} vertices; path of ${path.length} points, brush radius ${radius}; eye [${eye.map((x) => x.toFixed(3)).join(', ')}]`);
-  let target = 0;
-  for (const faceSize of [128, 256]) {
-    for (const material of materials) {
-      const design = new SpecularDesign(mesh, material, { faceSize });
-      // Grow the stroke to ~200 painted vertices.
-      let points = 1;
-      design.setStrokes([stroke(points)]);
-      while (design.paintedVertexCount < 200 && points < path.length) design.updateLastStroke(stroke(++points));
-      design.solve([0, 0, 0, 1]);
-      const startCount = design.paintedVertexCount;
-      const times: number[] = [], added: number[] = [];
-      let fit = design.solve([0, 0, 0, 1]).fit;
-      // Segments of ~10 new vertices each, 12 of them.
-      for (let seg = 0; seg < 12 && points < path.length; seg++) {
-        const before = design.paintedVertexCount;
-        const t0 = performance.now();
-        let next = points;
-        do design.updateLastStroke(stroke(++next)); while (design.paintedVertexCount < before + 10 && next < path.length);
-        points = next;
-        const lighting = design.solve([0, 0, 0, 1]);
-        times.push(performance.now() - t0);
-        added.push(design.paintedVertexCount - before);
-        fit = lighting.fit;
-      }
-      const t1 = performance.now();
-      const fresh = new SpecularDesign(mesh, material, { faceSize });
-      fresh.setStrokes([stroke(points)]);
-      const lighting = fresh.solve([0, 0, 0, 1]);
-      const rebuild = performance.now() - t1;
-      const t2 = performance.now();
-      specularRadianceFromSources(mesh, lighting.sources, lighting.material, eye);
-      const shade = performance.now() - t2;
-      const lobe = material.model === 'phong' ? `phong s=${material.shininess}` : `ggx roughness ${material.roughness}`;
-      const perSegment = median(times);
-      log(
-        `${faceSize}² faces (source level ${design.levelSize}²), ${lobe}: ${startCount} → ${design.paintedVertexCount} painted, ` +
-          `segment of ${(added.reduce((a, b) => a + b, 0) / added.length).toFixed(1)} vertices: median ${perSegment.toFixed(1)} ms ` +
-          `(max ${Math.max(...times).toFixed(1)} ms) | full rebuild ${rebuild.toFixed(0)} ms | ${lighting.lightCount} lights, ` +
-          `${lighting.sources.count} sources | fit rms ${(fit.rmsError / 2 * 100).toFixed(1)}% of the painted 2.0, max excess ${(fit.maxExcess / 2 * 100).toFixed(1)}% | ` +
-          `specular of all ${V} vertices ${shade.toFixed(0)} ms`,
-      );
-      if (faceSize === 128 && material.model === 'phong') target = perSegment;
+  log(`bunny: ${V} vertices; one drag: ${path.length} path points, brush radius ${RADIUS}; eye [${eye.map((x) => x.toFixed(3)).join(', ')}]; 128² faces; painted colour ${PAINTED}`);
+  const verdicts: string[] = [];
+  for (const material of materials) {
+    const lobe = material.model === 'phong' ? `Phong ${material.shininess}` : `GGX ${material.roughness}`;
+    log(`\n### ${lobe}`);
+    // The command line's solve, after one unmeasured run (compilation).
+    const cli = (strokes: Stroke[]) => {
+      const design = new SpecularDesign(mesh, material);
+      design.setStrokes(strokes);
+      return { design, lighting: design.solve(IDENTITY) };
+    };
+    cli([stroke(path.length)]);
+    const before = memory();
+    const t0 = performance.now();
+    const { design, lighting } = cli([stroke(path.length)]);
+    const solveMs = performance.now() - t0;
+    const after = memory();
+    const painted = design.paintedVertexCount;
+    log(`solve (as \`illumbrush solve\`): ${painted} painted vertices seen from the eye → ${design.cellCountInUse} cells, ${lighting.lightCount} lights: ` +
+      `${ms(solveMs)} ms, +${(after.rss - before.rss).toFixed(0)} MiB resident (+${(after.held - before.held).toFixed(0)} MiB held); fit ${fitText(lighting.fit, PAINTED)}`);
+
+    // A live drag painting it, as the app updates the light.
+    const live = new SpecularDesign(mesh, material);
+    const updates: number[] = [];
+    for (let k = 1; k <= path.length; k++) {
+      const t = performance.now();
+      live.updateLastStroke(stroke(k));
+      live.solve(IDENTITY, { passes: LIVE_PASSES });
+      updates.push(performance.now() - t);
     }
+    const t1 = performance.now();
+    const settled = live.solve(IDENTITY);
+    const settleMs = performance.now() - t1;
+    log(`live drag: ${updates.length} updates up to ${live.paintedVertexCount} painted: median ${ms(median(updates))} ms, p95 ${ms(percentile(updates, 0.95))} ms, max ${ms(Math.max(...updates))} ms; ` +
+      `settling solve at the end ${ms(settleMs)} ms (fit ${fitText(settled.fit, PAINTED)})`);
+
+    // Today's dense design at the counts it can reach, on the painted vertices nearest the middle.
+    const middle = path[Math.floor(path.length / 2)];
+    const [a, b, cc] = mesh.indices.subarray(3 * middle.face, 3 * middle.face + 3);
+    const m = [0, 1, 2].map((k) => (mesh.positions[3 * a + k] + mesh.positions[3 * b + k] + mesh.positions[3 * cc + k]) / 3);
+    const seen = Array.from(design.targets().vertices).filter((v) => {
+      const dx = eye[0] - mesh.positions[3 * v], dy = eye[1] - mesh.positions[3 * v + 1], dz = eye[2] - mesh.positions[3 * v + 2];
+      return mesh.normals[3 * v] * dx + mesh.normals[3 * v + 1] * dy + mesh.normals[3 * v + 2] * dz > 0;
+    });
+    const distance = (v: number) => Math.hypot(mesh.positions[3 * v] - m[0], mesh.positions[3 * v + 1] - m[1], mesh.positions[3 * v + 2] - m[2]);
+    seen.sort((x, y) => distance(x) - distance(y));
+    for (const count of [1000, 2000]) {
+      const vertices = seen.slice(0, count).sort((x, y) => x - y);
+      const strokes: Stroke[] = [{ id: 'patch', kind: 'specular', color: [PAINTED, PAINTED, PAINTED], eye, vertices }];
+      const m0 = memory();
+      const t2 = performance.now();
+      const dense = denseSpecularSolve(mesh, strokes, material);
+      const denseMs = performance.now() - t2;
+      const m1 = memory();
+      const t3 = performance.now();
+      const cells = cli(strokes);
+      const cellsMs = performance.now() - t3;
+      log(`${dense.fit.constrained} painted: today's dense solve ${ms(denseMs)} ms (+${(m1.rss - m0.rss).toFixed(0)} MiB resident), fit ${fitText(dense.fit, PAINTED)}; ` +
+        `cells ${ms(cellsMs)} ms (${(denseMs / cellsMs).toFixed(0)}× faster), fit ${fitText(cells.lighting.fit, PAINTED)}`);
+    }
+
+    // Today's incremental design on a live drag with a narrow brush, while it stays under a second
+    // an update (to ~600 painted), and the new one on the same updates.
+    const narrow = (points: number): Stroke => ({ ...stroke(points), radius: NARROW_RADIUS });
+    const old = new DenseSpecularDesign(mesh, material);
+    const fresh = new SpecularDesign(mesh, material);
+    const oldUpdates: number[] = [], newUpdates: number[] = [];
+    for (let k = 1; k <= path.length && old.paintedVertexCount < 600; k++) {
+      let t = performance.now();
+      old.updateLastStroke(narrow(k));
+      old.solve(IDENTITY);
+      oldUpdates.push(performance.now() - t);
+      t = performance.now();
+      fresh.updateLastStroke(narrow(k));
+      fresh.solve(IDENTITY, { passes: LIVE_PASSES });
+      newUpdates.push(performance.now() - t);
+    }
+    log(`live drag, brush radius ${NARROW_RADIUS}, ${oldUpdates.length} updates up to ${old.paintedVertexCount} painted: today's design median ${ms(median(oldUpdates))} ms, ` +
+      `last ${ms(oldUpdates[oldUpdates.length - 1])} ms, max ${ms(Math.max(...oldUpdates))} ms; cells median ${ms(median(newUpdates))} ms, max ${ms(Math.max(...newUpdates))} ms`);
+
+    const p95 = percentile(updates, 0.95);
+    verdicts.push(`${lobe}: solve of ${painted} painted ${ms(solveMs)} ms (< 300: ${solveMs < 300 ? 'MET' : 'NOT MET'}), ` +
+      `+${(after.rss - before.rss).toFixed(0)} MiB (< 100: ${after.rss - before.rss < 100 ? 'MET' : 'NOT MET'}), ` +
+      `live update p95 ${ms(p95)} ms / max ${ms(Math.max(...updates))} ms (< 50: ${p95 < 50 ? 'MET' : 'NOT MET'} at p95, ${Math.max(...updates) < 50 ? 'MET' : 'NOT MET'} at max)`);
   }
-  log(`target: a painted segment updates the specular cube within a frame at 60 Hz (< 16.7 ms) at 128²: ${target.toFixed(1)} ms → ${target < 16.7 ? 'MET' : 'NOT MET'}`);
+  log('');
+  log('targets (8,000 painted specular vertices): solve < 0.3 s and < 100 MiB extra, each live update < 50 ms (on this machine):');
+  for (const line of verdicts) log(`  ${line}`);
   log(`(specular bench took ${((performance.now() - start) / 1000).toFixed(1)} s)`);
 }
 

@@ -219,7 +219,9 @@ export class DesignEngine {
     this.visible = visibleStrokes(next.session.strokes);
     if (this.liveSpecular !== null) {
       this.liveSpecular = null;
-      if (this.specularLighting) this.viewport.setSpecular(this.specularLighting); // full prefilter
+      // Live updates stop the NNLS early; the finished stroke gets the converged light (and the full prefilter).
+      if (this.specular.unsettled && !this.stale) this.solve({ diffuse: false, specular: true });
+      else if (this.specularLighting) this.viewport.setSpecular(this.specularLighting); // full prefilter
     }
   }
 
@@ -261,7 +263,7 @@ export class DesignEngine {
     let specular: SpecularSolveReport | undefined;
     if (parts.specular) {
       try {
-        specular = this.specular.solve(state.session.rotation) ?? undefined;
+        specular = this.specular.solve(state.session.rotation, { live: this.liveSpecular !== null }) ?? undefined;
       } catch (error) {
         this.status.error(`Specular solve failed: ${(error as Error).message}`);
       }

@@ -16,6 +16,9 @@ function sameMaterial(a: SpecularMaterial, b: SpecularMaterial): boolean {
   return a.model === 'phong' ? a.shininess === (b as typeof a).shininess : a.roughness === (b as typeof a).roughness;
 }
 
+/** NNLS gradient evaluations per live update (SpecularDesign.solve `passes`). */
+export const LIVE_PASSES = 1;
+
 export interface SpecularSolveReport {
   lighting: SpecularLighting;
   /** updateLastStroke/setStrokes + solve, on the CPU. */
@@ -30,6 +33,8 @@ export class SpecularEngine {
   /** Time spent on stroke updates since the last solve (added to the solve's report). */
   private pendingMs = 0;
   lighting: SpecularLighting | null = null;
+  /** Whether the last solve was a live one (stopped early). */
+  unsettled = false;
 
   /**
    * The design for `mesh` with the session's material and cube size; returns true when it was
@@ -86,11 +91,17 @@ export class SpecularEngine {
     return this.design ? this.design.targets() : null;
   }
 
-  /** Solves the lights; warm-started from the previous solve unless `exact`. */
-  solve(rotation: Quaternion, options: { exact?: boolean } = {}): SpecularSolveReport | null {
+  /**
+   * Solves the lights; warm-started from the previous solve unless `exact`. `live` (a stroke being
+   * painted): a bounded number of NNLS passes, so each update stays within a frame or two while
+   * the solution converges over the updates; `unsettled` is then true until a full solve.
+   */
+  solve(rotation: Quaternion, options: { exact?: boolean; live?: boolean } = {}): SpecularSolveReport | null {
     if (!this.design) return null;
     const started = performance.now();
-    const lighting = this.design.solve(rotation, { warmStart: !options.exact });
+    const live = options.live === true && !options.exact;
+    const lighting = this.design.solve(rotation, live ? { passes: LIVE_PASSES } : { warmStart: !options.exact });
+    this.unsettled = live;
     this.lighting = lighting;
     const milliseconds = this.pendingMs + performance.now() - started;
     this.pendingMs = 0;

@@ -39,7 +39,7 @@ import { targetsOf, type PaintTargets } from '../strokes/paintTargets.ts';
 import { createCubeMap, cubeTexelDirections, texelAngle } from './CubeMap.ts';
 import { DEFAULT_SPECULAR_FACE_SIZE, type SpecularLobe, type SpecularMaterial } from './SpecularMaterial.ts';
 import type { SpecularFit, SpecularLighting } from './SpecularLighting.ts';
-import { lobeHalfMaxAngle, lobeKernel, viewScaleFunction, type LobeKernel } from './specularLobe.ts';
+import { kernelAt, lobeHalfMaxAngle, lobeKernel, viewScaleFunction, type LobeKernel } from './specularLobe.ts';
 import { bilinearSourceFootprint, footprintRadius, lightFootprint, sourceFootprint, sourceLightPicture, type LightFootprint, type SourceFootprint } from './lightFootprint.ts';
 import { recommendedFaceSize, sourceLevelSize, specularSources } from './specularSources.ts';
 import { vertexMirror } from './specularShading.ts';
@@ -136,6 +136,8 @@ export class SpecularDesign {
   private sourceList = new Int32Array(0);
   private sourceListStale = true;
   private krow = new Float64Array(0);
+  private sourceValues = new Float64Array(0);
+  private packed = { light: new Float64Array(0), behind: new Float64Array(0), start: new Int32Array(1), texels: new Int32Array(0), fractions: new Float64Array(0) };
 
   // A over the cells in the matrix, in canonical order (by cell index): A[d·n + c] = A_cd.
   private order = new Int32Array(0);
@@ -700,26 +702,41 @@ export class SpecularDesign {
       let count = 0;
       for (let t = 0; t < this.sourceUse.length; t++) if (this.sourceUse[t] > 0) count++;
       this.sourceList = new Int32Array(count);
+      this.sourceValues = new Float64Array(count);
       count = 0;
       for (let t = 0; t < this.sourceUse.length; t++) if (this.sourceUse[t] > 0) this.sourceList[count++] = t;
       this.sourceListStale = false;
     }
     const x = this.rowDirection[3 * r], y = this.rowDirection[3 * r + 1], z = this.rowDirection[3 * r + 2];
-    const dirs = this.levelDirections, kernel = this.kernel, krow = this.krow, list = this.sourceList;
-    for (let k = 0; k < list.length; k++) {
-      const t = list[k];
-      krow[t] = kernel(x * dirs[3 * t] + y * dirs[3 * t + 1] + z * dirs[3 * t + 2]);
-    }
+    const krow = this.krow, list = this.sourceList, values = this.sourceValues;
+    kernelAt(this.kernel, x, y, z, this.levelDirections, list, 0, list.length, values);
+    for (let k = 0; k < list.length; k++) krow[list[k]] = values[k];
     const root = Math.sqrt(this.cellWeight[r]);
-    const l = this.lightDirection, order = this.order;
+    const { light, behind, start, texels, fractions } = this.packed;
     for (let p = 0; p < n; p++) {
-      const d = order[p];
-      if (x * l[3 * d] + y * l[3 * d + 1] + z * l[3 * d + 2] <= this.behind[d]) { A[p * n + at] = 0; continue; }
-      const { texels, fractions } = this.sourceFootprints[d]!;
+      if (x * light[3 * p] + y * light[3 * p + 1] + z * light[3 * p + 2] <= behind[p]) { A[p * n + at] = 0; continue; }
       let sum = 0;
-      for (let q = 0; q < texels.length; q++) sum += fractions[q] * krow[texels[q]];
+      for (let q = start[p]; q < start[p + 1]; q++) sum += fractions[q] * krow[texels[q]];
       A[p * n + at] = root * sum;
     }
+  }
+
+  /** The lights' directions, cut-offs and source footprints in canonical order, for fillRow. */
+  private packLights(): void {
+    const n = this.order.length;
+    const start = new Int32Array(n + 1);
+    for (let p = 0; p < n; p++) start[p + 1] = start[p] + this.sourceFootprints[this.order[p]]!.texels.length;
+    const texels = new Int32Array(start[n]), fractions = new Float64Array(start[n]);
+    const light = new Float64Array(3 * n), behind = new Float64Array(n);
+    for (let p = 0; p < n; p++) {
+      const cell = this.order[p];
+      const fp = this.sourceFootprints[cell]!;
+      texels.set(fp.texels, start[p]);
+      fractions.set(fp.fractions, start[p]);
+      light[3 * p] = this.lightDirection[3 * cell]; light[3 * p + 1] = this.lightDirection[3 * cell + 1]; light[3 * p + 2] = this.lightDirection[3 * cell + 2];
+      behind[p] = this.behind[cell];
+    }
+    this.packed = { light, behind, start, texels, fractions };
   }
 
   /**
@@ -778,6 +795,7 @@ export class SpecularDesign {
         if (!rows.has(r)) A[p * n + q] = this.entry(r, cell);
       }
     }
+    if (rows.size > 0) this.packLights();
     for (const cell of rows) this.fillRow(cell, A, n, this.position[cell]);
     if (structural || cold) {
       this.refreshColumnBlocks(null);

@@ -6,7 +6,7 @@
 // its terms is 0).
 
 import type { SpecularFit } from './SpecularLighting.ts';
-import type { LobeKernel } from './specularLobe.ts';
+import { kernelAt, type LobeKernel } from './specularLobe.ts';
 import { directionToTexel } from './CubeMap.ts';
 
 export interface PaintedPoints {
@@ -66,15 +66,23 @@ function blocked(sources: SourcePowers) {
 /** P(ρ) = Σ_u K(ρ · d_u) E_u, RGB, at each of `count` directions (3 per point) into out. */
 export function shadeDirections(rho: Float64Array, count: number, sources: SourcePowers, kernel: LobeKernel, out: Float64Array): void {
   const { d, e, start, axis, behind, blocks } = blocked(sources);
+  const k = new Float64Array(sources.count);
+  // The sources a point sees (blocks not wholly behind it), as index ranges.
+  const ranges = new Int32Array(2 * blocks);
   for (let i = 0; i < count; i++) {
     const x = rho[3 * i], y = rho[3 * i + 1], z = rho[3 * i + 2];
+    let seen = 0;
+    for (let q = 0; q < blocks; q++) {
+      if (start[q] === start[q + 1] || x * axis[3 * q] + y * axis[3 * q + 1] + z * axis[3 * q + 2] <= behind[q]) continue;
+      if (seen > 0 && ranges[2 * seen - 1] === start[q]) ranges[2 * seen - 1] = start[q + 1];
+      else { ranges[2 * seen] = start[q]; ranges[2 * seen + 1] = start[q + 1]; seen++; }
+    }
     let r = 0, g = 0, b = 0;
-    for (let k = 0; k < blocks; k++) {
-      if (start[k] === start[k + 1] || x * axis[3 * k] + y * axis[3 * k + 1] + z * axis[3 * k + 2] <= behind[k]) continue;
-      for (let u = start[k]; u < start[k + 1]; u++) {
-        const c = x * d[3 * u] + y * d[3 * u + 1] + z * d[3 * u + 2];
-        if (c <= 0) continue;
-        const w = kernel(c);
+    for (let q = 0; q < seen; q++) {
+      const first = ranges[2 * q], end = ranges[2 * q + 1];
+      kernelAt(kernel, x, y, z, d, null, first, end - first, k);
+      for (let u = first, j = 0; u < end; u++, j++) {
+        const w = k[j];
         r += w * e[3 * u];
         g += w * e[3 * u + 1];
         b += w * e[3 * u + 2];

@@ -25,7 +25,10 @@
 import type { SpecularLobe } from './SpecularMaterial.ts';
 import { gaussLegendre } from '../sh/quadrature.ts';
 
-export type LobeKernel = (cosAngle: number) => number;
+/** K's closed form, for loops that evaluate it inline (kernelAt). */
+export type KernelForm = { kind: 'phong'; scale: number; exponent: number } | { kind: 'ggx'; scale: number; half: number };
+
+export type LobeKernel = ((cosAngle: number) => number) & { form?: KernelForm };
 
 export function ggxAlpha(roughness: number): number {
   return roughness * roughness;
@@ -39,7 +42,10 @@ export function ggxLobeNormalization(alpha: number): number {
   return ((8 * a) / (b * b)) * Math.log((2 * a) / (a + 1)) - 4 / b;
 }
 
-/** K(c) of the lobe: its value at cos c between r and ω, per steradian. */
+/**
+ * K(c) of the lobe: its value at cos c between r and ω, per steradian. The closure carries its
+ * closed form (`form`), so loops over many directions (kernelAt) can evaluate it inline.
+ */
 export function lobeKernel(lobe: SpecularLobe): LobeKernel {
   if (lobe.model === 'phong') {
     const s = lobe.shininess;
@@ -47,7 +53,7 @@ export function lobeKernel(lobe: SpecularLobe): LobeKernel {
     if (Number.isInteger(s) && s >= 0 && s <= 1 << 20) {
       // Whole exponents (the usual case) by repeated squaring: the solve evaluates K tens of
       // millions of times, and this is ~8× faster than Math.pow, equal to it within a few ulps.
-      return (c) => {
+      const kernel: LobeKernel = (c) => {
         if (!(c > 0)) return 0;
         let power = 1, base = c;
         for (let e = s; e > 0; e >>>= 1) {
@@ -56,6 +62,8 @@ export function lobeKernel(lobe: SpecularLobe): LobeKernel {
         }
         return scale * power;
       };
+      kernel.form = { kind: 'phong', scale, exponent: s };
+      return kernel;
     }
     return (c) => (c > 0 ? scale * Math.pow(c, s) : 0);
   }
@@ -63,11 +71,50 @@ export function lobeKernel(lobe: SpecularLobe): LobeKernel {
   const a = alpha * alpha;
   const scale = a / (Math.PI * ggxLobeNormalization(alpha));
   const half = 0.5 * (a - 1);
-  return (c) => {
+  const kernel: LobeKernel = (c) => {
     if (!(c > 0)) return 0;
     const d = half * (1 + c) + 1; // (α² − 1) cos²θ_h + 1
     return (scale * c) / (d * d);
   };
+  kernel.form = { kind: 'ggx', scale, half };
+  return kernel;
+}
+
+/**
+ * out[k] = K(ρ · d_t) for k < count and each direction t = list[k] of `dirs` (3 per direction), or
+ * t = first + k when `list` is null — the same values as kernel(ρ · d_t), with the lobe's closed
+ * form written out in the loop when it has one.
+ */
+export function kernelAt(kernel: LobeKernel, x: number, y: number, z: number, dirs: Float64Array, list: Int32Array | null, first: number, count: number, out: Float64Array): void {
+  const form = kernel.form;
+  if (form?.kind === 'phong') {
+    const { scale, exponent } = form;
+    for (let k = 0; k < count; k++) {
+      const t = 3 * (list ? list[k] : first + k);
+      const c = x * dirs[t] + y * dirs[t + 1] + z * dirs[t + 2];
+      if (!(c > 0)) { out[k] = 0; continue; }
+      let power = 1, base = c;
+      for (let e = exponent; e > 0; e >>>= 1) {
+        if (e & 1) power *= base;
+        base *= base;
+      }
+      out[k] = scale * power;
+    }
+  } else if (form?.kind === 'ggx') {
+    const { scale, half } = form;
+    for (let k = 0; k < count; k++) {
+      const t = 3 * (list ? list[k] : first + k);
+      const c = x * dirs[t] + y * dirs[t + 1] + z * dirs[t + 2];
+      if (!(c > 0)) { out[k] = 0; continue; }
+      const d = half * (1 + c) + 1;
+      out[k] = (scale * c) / (d * d);
+    }
+  } else {
+    for (let k = 0; k < count; k++) {
+      const t = 3 * (list ? list[k] : first + k);
+      out[k] = kernel(x * dirs[t] + y * dirs[t + 1] + z * dirs[t + 2]);
+    }
+  }
 }
 
 /** Angle from r at which the lobe falls to half its peak K(1) (radians). */
