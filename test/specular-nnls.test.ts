@@ -5,7 +5,7 @@
 import { createRequire } from 'node:module';
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { nnls, nnlsColumns } from '../src/core/specular/nnls.ts';
+import { nnls, nnlsColumns, nnlsSystem } from '../src/core/specular/nnls.ts';
 import { mulberry32 as rng } from '../src/core/seededRandom.ts';
 
 type QuadprogResult = { solution: number[]; value: number[]; message: string };
@@ -127,5 +127,86 @@ describe('nnls', () => {
     const A = Float64Array.from([1, 1, 0, 2, 0.5, 1]); // 3×2, all positive
     const { x } = nnlsColumns(A, 3, 2, [-1, -2, -0.5]);
     expect(Array.from(x)).toEqual([0, 0]);
+  });
+});
+
+describe('nnlsSystem (batched entry, entries on demand)', () => {
+  /** The problem of `problem()` as a NormalSystem, counting the entries it is asked for. */
+  const systemOf = (A: Float64Array, b: Float64Array, m: number, n: number, f: Float64Array) => {
+    let asked = 0;
+    const residual = new Float64Array(m);
+    return {
+      asked: () => asked,
+      system: {
+        n,
+        f,
+        entry(i: number, j: number) {
+          asked++;
+          let s = 0;
+          for (let r = 0; r < m; r++) s += A[i * m + r] * A[j * m + r];
+          return s;
+        },
+        gradient(x: Float64Array, w: Float64Array) {
+          residual.set(b);
+          for (let j = 0; j < n; j++) if (x[j] !== 0) for (let r = 0; r < m; r++) residual[r] -= A[j * m + r] * x[j];
+          for (let j = 0; j < n; j++) { let s = 0; for (let r = 0; r < m; r++) s += A[j * m + r] * residual[r]; w[j] = s; }
+        },
+        // Columns whose bump centres (the generator's) are close conflict: here, neighbouring indices.
+        conflicts: (i: number, j: number) => Math.abs(i - j) <= 1,
+      },
+    };
+  };
+
+  it('with several variables entering per gradient, reaches the dense oracle\'s optimum (property, seed 4423)', () => {
+    fc.assert(fc.property(fc.integer({ min: 1, max: 40 }), fc.integer({ min: 0, max: 12 }), fc.integer({ min: 2, max: 12 }), fc.nat(), (n, extra, batch, seed) => {
+      const m = n + extra + 1;
+      const { A, b, H, f } = problem(seed, m, n);
+      const oracle = nnls(H, f, n);
+      const { system } = systemOf(A, b, m, n, f);
+      const batched = nnlsSystem(system, { batch });
+      expect(batched.converged).toBe(true);
+      const scale = Math.max(1, ...Array.from(oracle.x, Math.abs));
+      for (let i = 0; i < n; i++) {
+        expect(batched.x[i]).toBeGreaterThanOrEqual(0);
+        expect(Math.abs(batched.x[i] - oracle.x[i])).toBeLessThan(1e-6 * scale);
+      }
+      const best = objective(H, f, oracle.x, n);
+      expect(objective(H, f, batched.x, n)).toBeLessThanOrEqual(best + 1e-9 * Math.max(1, Math.abs(best)));
+    }), { seed: 4423, numRuns: 150 });
+  });
+
+  it('batches need fewer gradient evaluations than one variable at a time, for the same optimum', () => {
+    const n = 120, m = 150;
+    const { A, b, H, f } = problem(31, m, n);
+    const single = nnlsSystem(systemOf(A, b, m, n, f).system);
+    const batched = nnlsSystem(systemOf(A, b, m, n, f).system, { batch: 12 });
+    expect(batched.iterations).toBeLessThan(single.iterations / 2);
+    const best = objective(H, f, single.x, n);
+    expect(Math.abs(objective(H, f, batched.x, n) - best)).toBeLessThan(1e-9 * Math.max(1, Math.abs(best)));
+  });
+
+  it('maxIterations stops early on a feasible point no worse than the start, optimal on its passive set', () => {
+    const n = 60, m = 80;
+    const { A, b, H, f } = problem(8, m, n);
+    const full = nnlsSystem(systemOf(A, b, m, n, f).system, { batch: 4 });
+    const short = nnlsSystem(systemOf(A, b, m, n, f).system, { batch: 4, maxIterations: 2 });
+    expect(short.converged).toBe(false);
+    expect(short.iterations).toBe(2);
+    let zero = 0;
+    for (let j = 0; j < n; j++) {
+      expect(short.x[j]).toBeGreaterThanOrEqual(0);
+      // Optimal on its passive set: the gradient vanishes where x > 0.
+      let w = f[j];
+      for (let i = 0; i < n; i++) w -= H[j * n + i] * short.x[i];
+      if (short.x[j] > 0) expect(Math.abs(w)).toBeLessThan(1e-8 * Math.max(1, Math.abs(f[j])));
+      else zero++;
+    }
+    expect(zero).toBeGreaterThan(0);
+    const start = objective(H, f, new Float64Array(n), n);
+    expect(objective(H, f, short.x, n)).toBeLessThan(start);
+    expect(objective(H, f, short.x, n)).toBeGreaterThanOrEqual(objective(H, f, full.x, n) - 1e-9);
+    // Going on from the early point reaches the optimum.
+    const resumed = nnlsSystem(systemOf(A, b, m, n, f).system, { batch: 4, initial: short.x });
+    for (let j = 0; j < n; j++) expect(resumed.x[j]).toBeCloseTo(full.x[j], 8);
   });
 });

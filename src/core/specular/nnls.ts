@@ -201,7 +201,9 @@ function solveNormalSystem(system: NormalSystem, options: NNLSOptions): NNLSResu
           if (keepBest ? i !== best : z[p] <= 0) {
             factor.remove(p);
             passive[i] = 0;
-            blocked[i] = 1;
+            // Alone it cannot improve the fit (rounding): held out like a dependent column. With
+            // others, it may enter again at the next gradient.
+            if (entering === 1) blocked[i] = 1;
           }
         }
         continue;

@@ -1,0 +1,57 @@
+// The app's live specular updates (SpecularEngine): while a stroke is painted each update runs a
+// bounded number of NNLS passes (LIVE_PASSES) and estimates the fit at the cells; the next full
+// solve settles on the light a fresh solve finds.
+
+import { describe, expect, test } from 'vitest';
+import { icosphere } from '../src/core/mesh/primitives.ts';
+import type { Stroke, Vec3 } from '../src/core/formats/Session.ts';
+import { defaultSession } from '../src/core/formats/Session.ts';
+import { SpecularEngine, LIVE_PASSES } from '../src/app/SpecularEngine.ts';
+import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
+import { specularMaterialOf } from '../src/core/specular/SpecularMaterial.ts';
+
+describe('SpecularEngine live updates', () => {
+  const sphere = icosphere(5); // 10,242 vertices
+  const eye: Vec3 = [0.4, 0.9, 4.5];
+  const facing = eye.map((x) => x / Math.hypot(...eye));
+  const around = (radians: number) => {
+    const vertices: number[] = [];
+    for (let v = 0; v < sphere.positions.length / 3; v++) {
+      const p = sphere.positions.subarray(3 * v, 3 * v + 3);
+      if ((p[0] * facing[0] + p[1] * facing[1] + p[2] * facing[2]) / Math.hypot(p[0], p[1], p[2]) > Math.cos(radians)) vertices.push(v);
+    }
+    return vertices;
+  };
+  const broad = around(0.6);
+
+  test('live solves are bounded and estimated; the next solve settles on the fresh design\'s light', () => {
+    expect(LIVE_PASSES).toBeGreaterThanOrEqual(1);
+    const session = { ...defaultSession('x'), strokes: [] as Stroke[] };
+    const engine = new SpecularEngine();
+    engine.configure(sphere, session);
+    engine.setStrokes([]);
+    const steps = 6;
+    let live = null;
+    for (let k = 1; k <= steps; k++) {
+      engine.updateLastStroke({ id: 'h', kind: 'specular', color: [2, 2, 2], eye, vertices: broad.slice(0, Math.round((k / steps) * broad.length)) });
+      live = engine.solve([0, 0, 0, 1], { live: true })!;
+      expect(engine.unsettled).toBe(true);
+      expect(live.lighting.fit.estimated).toBe(true);
+    }
+    expect(live!.lighting.fit.constrained).toBe(broad.length);
+    const settled = engine.solve([0, 0, 0, 1])!;
+    expect(engine.unsettled).toBe(false);
+    expect(settled.lighting.fit.estimated).toBeUndefined();
+    const fresh = new SpecularDesign(sphere, specularMaterialOf(session.material));
+    fresh.setStrokes([{ id: 'h', kind: 'specular', color: [2, 2, 2], eye, vertices: broad }]);
+    const reference = fresh.solve([0, 0, 0, 1]);
+    expect(settled.lighting.fit.rmsError).toBeCloseTo(reference.fit.rmsError, 6);
+    expect(settled.lighting.fit.maxError).toBeCloseTo(reference.fit.maxError, 5);
+    // The painted sheen is reproduced closely from the painting eye.
+    expect(settled.lighting.fit.rmsError / 2).toBeLessThan(0.02);
+    // An exact (export) solve is cold and settled too.
+    const exact = engine.solve([0, 0, 0, 1], { exact: true, live: true })!;
+    expect(engine.unsettled).toBe(false);
+    expect(exact.lighting.fit).toEqual(reference.fit);
+  });
+});
