@@ -5,8 +5,8 @@
 //   - the command line's solve: a fresh SpecularDesign, setStrokes, solve (exact fit included);
 //     wall time and the memory it holds (RSS and heap + array buffers, before → after);
 //   - a live drag painting the stroke point by point: per update, updateLastStroke + the app's
-//     live solve (SpecularEngine: LIVE_PASSES NNLS passes, fit estimated at the cells), median, p95
-//     and max; then the settling solve the app runs when the stroke ends;
+//     live solve (SpecularEngine: the lights near the change re-solved, fit estimated at the
+//     cells), median, p95 and max; then the settling solve the app runs when the stroke ends;
 //   - the same against today's one-light-per-painted-point design, measured in the same run at
 //     the counts it can reach (its k × k matrix is 8k² bytes, and a solve at 8,000 takes minutes):
 //     the dense solve (denseSpecularSolve) on the 1,000 and 2,000 painted vertices nearest the
@@ -23,7 +23,6 @@ import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { denseSpecularSolve } from '../src/core/specular/denseSpecularSolve.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
 import type { SpecularFit } from '../src/core/specular/SpecularLighting.ts';
-import { LIVE_PASSES } from '../src/app/SpecularEngine.ts';
 import { DenseSpecularDesign } from './denseSpecularDesign.ts';
 import { median, percentile } from './stats.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
@@ -116,7 +115,7 @@ export async function specularBench(log: (line: string) => void): Promise<void> 
     for (let k = 1; k <= path.length; k++) {
       const t = performance.now();
       live.updateLastStroke(stroke(k));
-      live.solve(IDENTITY, { passes: LIVE_PASSES });
+      live.solve(IDENTITY, { live: true });
       updates.push(performance.now() - t);
     }
     const t1 = performance.now();
@@ -163,7 +162,7 @@ export async function specularBench(log: (line: string) => void): Promise<void> 
       oldUpdates.push(performance.now() - t);
       t = performance.now();
       fresh.updateLastStroke(narrow(k));
-      fresh.solve(IDENTITY, { passes: LIVE_PASSES });
+      fresh.solve(IDENTITY, { live: true });
       newUpdates.push(performance.now() - t);
     }
     log(`live drag, brush radius ${NARROW_RADIUS}, ${oldUpdates.length} updates up to ${old.paintedVertexCount} painted: today's design median ${ms(median(oldUpdates))} ms, ` +

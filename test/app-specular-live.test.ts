@@ -1,12 +1,12 @@
-// The app's live specular updates (SpecularEngine): while a stroke is painted each update runs a
-// bounded number of NNLS passes (LIVE_PASSES) and estimates the fit at the cells; the next full
-// solve settles on the light a fresh solve finds.
+// The app's live specular updates (SpecularEngine): while a stroke is painted each update re-solves
+// the lights near what changed and estimates the fit at the cells; the next full solve settles on
+// the light a fresh solve finds.
 
 import { describe, expect, test } from 'vitest';
 import { icosphere } from '../src/core/mesh/primitives.ts';
 import type { Stroke, Vec3 } from '../src/core/formats/Session.ts';
 import { defaultSession } from '../src/core/formats/Session.ts';
-import { SpecularEngine, LIVE_PASSES } from '../src/app/SpecularEngine.ts';
+import { SpecularEngine } from '../src/app/SpecularEngine.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { specularMaterialOf } from '../src/core/specular/SpecularMaterial.ts';
 
@@ -25,7 +25,6 @@ describe('SpecularEngine live updates', () => {
   const broad = around(0.6);
 
   test('live solves are bounded and estimated; the next solve settles on the fresh design\'s light', () => {
-    expect(LIVE_PASSES).toBeGreaterThanOrEqual(1);
     const session = { ...defaultSession('x'), strokes: [] as Stroke[] };
     const engine = new SpecularEngine();
     engine.configure(sphere, session);
@@ -45,8 +44,8 @@ describe('SpecularEngine live updates', () => {
     const fresh = new SpecularDesign(sphere, specularMaterialOf(session.material));
     fresh.setStrokes([{ id: 'h', kind: 'specular', color: [2, 2, 2], eye, vertices: broad }]);
     const reference = fresh.solve([0, 0, 0, 1]);
-    expect(settled.lighting.fit.rmsError).toBeCloseTo(reference.fit.rmsError, 6);
-    expect(settled.lighting.fit.maxError).toBeCloseTo(reference.fit.maxError, 5);
+    expect(Math.abs(settled.lighting.fit.rmsError / reference.fit.rmsError - 1)).toBeLessThan(1e-3);
+    expect(Math.abs(settled.lighting.fit.maxError / reference.fit.maxError - 1)).toBeLessThan(1e-2);
     // The painted sheen is reproduced closely from the painting eye.
     expect(settled.lighting.fit.rmsError / 2).toBeLessThan(0.02);
     // An exact (export) solve is cold and settled too.

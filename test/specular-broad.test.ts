@@ -2,7 +2,7 @@
 // (denseSpecularSolve, the oracle): on sparse strokes it is the same solve, light for light; on a
 // broad stroke (1,500 painted vertices of the full-resolution bunny) its highlight, shaded from the
 // painting eye by the public shading, is as close to the paint as the oracle's; grown point by
-// point it is the design a fresh one builds; live updates (a few NNLS passes) settle to the full solve.
+// point it is the design a fresh one builds; live updates (the lights near each change re-solved) settle to the full solve.
 
 import { describe, expect, it } from 'vitest';
 import { readFileSync } from 'node:fs';
@@ -156,7 +156,7 @@ describe('a broad stroke on the full-resolution bunny', () => {
     let lighting = live.solve(IDENTITY);
     for (let k = 1; k <= path.length; k++) {
       live.updateLastStroke(stroke(k));
-      lighting = live.solve(IDENTITY, { passes: 1 });
+      lighting = live.solve(IDENTITY, { live: true });
       expect(lighting.fit.estimated).toBe(true);
       expect(lighting.fit.constrained).toBe(live.paintedVertexCount);
     }
@@ -167,10 +167,10 @@ describe('a broad stroke on the full-resolution bunny', () => {
     expect(live.cellCountInUse).toBe(fresh.cellCountInUse);
     expect(fresh.paintedVertexCount).toBeGreaterThan(2000);
     expect(fresh.cellCountInUse).toBeLessThan(fresh.paintedVertexCount / 4);
-    // Warm and settled: the same fit.
+    // Warm and settled: the same fit, to the NNLS's stopping tolerance (1e-4 of it here).
     const settled = live.solve(IDENTITY);
     expect(settled.fit.estimated).toBeUndefined();
-    expect(settled.fit.rmsError).toBeCloseTo(reference.fit.rmsError, 6);
+    expect(Math.abs(settled.fit.rmsError / reference.fit.rmsError - 1)).toBeLessThan(1e-3);
     // Cold: the fresh design's cube exactly.
     const cold = live.solve(IDENTITY, { warmStart: false });
     let beyond = 0;

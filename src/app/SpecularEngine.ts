@@ -93,14 +93,14 @@ export class SpecularEngine {
 
   /**
    * Solves the lights; warm-started from the previous solve unless `exact`. `live` (a stroke being
-   * painted): a bounded number of NNLS passes, so each update stays within a frame or two while
-   * the solution converges over the updates; `unsettled` is then true until a full solve.
+   * painted): only the lights near what the update changed are re-solved (SpecularDesign.solve
+   * `live`), so each update stays within a frame or two; `unsettled` is then true until a full solve.
    */
   solve(rotation: Quaternion, options: { exact?: boolean; live?: boolean } = {}): SpecularSolveReport | null {
     if (!this.design) return null;
     const started = performance.now();
     const live = options.live === true && !options.exact;
-    const lighting = this.design.solve(rotation, live ? { passes: LIVE_PASSES } : { warmStart: !options.exact });
+    const lighting = this.design.solve(rotation, live ? { live: true } : { warmStart: !options.exact });
     this.unsettled = live;
     this.lighting = lighting;
     const milliseconds = this.pendingMs + performance.now() - started;

@@ -66,6 +66,10 @@ const BLOCK_GRID = 3;
  * neighbours for the last fraction of a percent of the fit.
  */
 const TOLERANCE = 1e-7;
+/** A live update re-solves the lights within this many half-maximum angles of what changed… */
+const LIVE_RADIUS = 2.5;
+/** … with at most this many NNLS gradient evaluations. */
+const LIVE_PASSES = 2;
 /** Lights entering together are at least this many half-maximum angles apart. */
 const CONFLICT_ANGLE = 2;
 
@@ -151,6 +155,9 @@ export class SpecularDesign {
   private columnBlocks: Int32Array[] = [];
   private columnMask = new Uint8Array(0);
   private readonly neighbours = new Int32Array(8);
+  /** Directions (3 each) of the rows and lights that changed since the last solve, and the live block's reach. */
+  private touched: number[] = [];
+  private liveCos = 1;
 
   constructor(readonly mesh: TriangleMesh, material: SpecularMaterial, options: SpecularDesignOptions = {}) {
     this.assignment = new StrokeAssignment(mesh);
@@ -246,10 +253,14 @@ export class SpecularDesign {
    * solves from scratch, exactly as a fresh design of the same strokes does (for exports that
    * must match the command line light for light — the fit is the same either way).
    */
-  solve(rotation: Quaternion, options: { warmStart?: boolean; passes?: number } = {}): SpecularLighting {
-    const warm = options.warmStart ?? true;
+  solve(rotation: Quaternion, options: { warmStart?: boolean; live?: boolean } = {}): SpecularLighting {
+    const live = options.live === true;
+    const warm = live || (options.warmStart ?? true);
     this.refresh(!warm);
     const n = this.order.length;
+    // A live update re-solves only the lights near what changed (the others held), see liveBlock.
+    const block = live ? this.liveBlock() : null;
+    this.touched = [];
     const ks = this.material.specular;
     const solution = new Float64Array(3 * n);
     const targets = this.cellTargets();
@@ -262,7 +273,7 @@ export class SpecularDesign {
         for (let p = 0; p < n; p++) solution[3 * p + c] = scale * solution[3 * p + reference];
         continue;
       }
-      const x = this.solveChannel(targets, c, warm, options.passes);
+      const x = this.solveChannel(targets, c, warm, block, live ? LIVE_PASSES : undefined);
       for (let p = 0; p < n; p++) solution[3 * p + c] = x[p];
       if (reference < 0) reference = c;
     }
@@ -304,7 +315,7 @@ export class SpecularDesign {
       material,
       rotation: [rotation[0], rotation[1], rotation[2], rotation[3]],
       lightCount,
-      fit: this.fitOf(power, powers, options.passes !== undefined),
+      fit: this.fitOf(power, powers, live),
     };
   }
 
@@ -321,6 +332,7 @@ export class SpecularDesign {
     this.coarse = cellFaceSize(lobe, 2 * CELL_FRACTION);
     this.cells = 2 * this.coarse;
     this.conflictCos = Math.cos(CONFLICT_ANGLE * lobeHalfMaxAngle(lobe));
+    this.liveCos = Math.cos(Math.min(Math.PI, LIVE_RADIUS * lobeHalfMaxAngle(lobe)));
     this.sourceUse = new Int32Array(6 * this.level * this.level);
     this.krow = new Float64Array(6 * this.level * this.level);
   }
@@ -666,6 +678,11 @@ export class SpecularDesign {
       this.setLight(cell, kind);
       columns.add(cell);
     }
+    // What a live update re-solves around: the rows and lights that changed, and the cells that went.
+    const touched = this.touched, rd = this.rowDirection, ld = this.lightDirection;
+    for (const cell of rows) touched.push(rd[3 * cell], rd[3 * cell + 1], rd[3 * cell + 2]);
+    for (const cell of columns) touched.push(ld[3 * cell], ld[3 * cell + 1], ld[3 * cell + 2]);
+    for (const cell of removed) touched.push(rd[3 * cell], rd[3 * cell + 1], rd[3 * cell + 2]);
     for (const cell of removed) {
       this.setLight(cell, 0);
       this.cellOfTexel.delete(this.texelOfCell[cell]);
@@ -880,65 +897,107 @@ export class SpecularDesign {
   }
 
   /**
-   * The NNLS of one channel over the cells' lights; `passes` caps the gradient evaluations (a
-   * live update: the iterate is feasible and optimal on its passive set, and the next update
-   * goes on from it).
+   * The lights (canonical positions) a live update re-solves: those within LIVE_RADIUS half-maximum
+   * angles of a row or light that changed since the last solve — block coordinate descent, each
+   * update exact for its block given the other lights, the stroke's end settling the whole; null
+   * (all of them) when nothing moved (a recolour changes every target) or the block is most of it.
    */
-  private solveChannel(targets: Float64Array, channel: number, warm: boolean, passes: number | undefined): Float64Array {
+  private liveBlock(): Int32Array | null {
+    const n = this.order.length;
+    const touched = this.touched;
+    if (touched.length === 0) return null;
+    const cos = this.liveCos, l = this.lightDirection, order = this.order;
+    const chosen: number[] = [];
+    for (let p = 0; p < n; p++) {
+      const c = 3 * order[p];
+      for (let k = 0; k < touched.length; k += 3) {
+        if (l[c] * touched[k] + l[c + 1] * touched[k + 1] + l[c + 2] * touched[k + 2] > cos) { chosen.push(p); break; }
+      }
+    }
+    return chosen.length > n / 2 ? null : Int32Array.from(chosen);
+  }
+
+  /**
+   * The NNLS of one channel over the lights of `block` (canonical positions; null: all), the
+   * others held at their last intensities (their light taken off the targets); `passes` caps the
+   * gradient evaluations (the iterate is feasible and optimal on its passive set, and the next
+   * update goes on from it).
+   */
+  private solveChannel(targets: Float64Array, channel: number, warm: boolean, block: Int32Array | null, passes: number | undefined): Float64Array {
     const n = this.order.length, A = this.A, order = this.order, gram = this.gram;
     const start = this.bucketStart, blocks = start.length - 1, columnBlocks = this.columnBlocks, mask = this.columnMask;
+    const vars = block ?? Int32Array.from({ length: n }, (_, p) => p);
+    const m = vars.length;
+    const previous = new Float64Array(n);
+    if (warm) for (let p = 0; p < n; p++) previous[p] = this.weights[3 * order[p] + channel];
     const b = new Float64Array(n);
     for (let p = 0; p < n; p++) b[p] = targets[3 * p + channel];
-    const f = new Float64Array(n);
-    for (let p = 0; p < n; p++) f[p] = blockDot(A, p * n, b, 0, columnBlocks[p], start);
-    const initial = new Float64Array(n);
-    if (warm) for (let p = 0; p < n; p++) initial[p] = this.weights[3 * order[p] + channel];
+    if (block) {
+      const inBlock = new Uint8Array(n);
+      for (const p of block) inBlock[p] = 1;
+      for (let p = 0; p < n; p++) {
+        const xp = previous[p];
+        if (inBlock[p] || xp === 0) continue;
+        const col = p * n, list = columnBlocks[p];
+        for (let k = 0; k < list.length; k++) {
+          const end = start[list[k] + 1];
+          for (let q = start[list[k]]; q < end; q++) b[q] -= A[col + q] * xp;
+        }
+      }
+    }
+    const f = new Float64Array(m);
+    for (let i = 0; i < m; i++) f[i] = blockDot(A, vars[i] * n, b, 0, columnBlocks[vars[i]], start);
+    const initial = new Float64Array(m);
+    for (let i = 0; i < m; i++) initial[i] = previous[vars[i]];
     // Keep the Gram cache to the lights that start passive and a margin for those that enter.
     let passive = 0;
-    for (let p = 0; p < n; p++) if (initial[p] > 0) passive++;
+    for (let p = 0; p < n; p++) if (previous[p] > 0) passive++;
     if (gram.size > 2 * passive + 256) gram.retain((cell) => this.weights[3 * cell + channel] > 0);
     const residual = new Float64Array(n);
     const l = this.lightDirection, cos = this.conflictCos;
     let fMax = 0;
-    for (let p = 0; p < n; p++) fMax = Math.max(fMax, Math.abs(f[p]));
+    for (let i = 0; i < m; i++) fMax = Math.max(fMax, Math.abs(f[i]));
     const { x } = nnlsSystem({
-      n,
+      n: m,
       f,
       entry(i, j) {
-        const ci = order[i], cj = order[j];
+        const pi = vars[i], pj = vars[j];
+        const ci = order[pi], cj = order[pj];
         const cached = gram.get(ci, cj);
         if (cached !== undefined) return cached;
         // Only row blocks where both columns have entries: K is 0 behind each light.
         let sum = 0;
-        const a = i * n, c = j * n, list = columnBlocks[i], other = j * blocks;
+        const a = pi * n, c = pj * n, list = columnBlocks[pi], other = pj * blocks;
         for (let k = 0; k < list.length; k++) {
-          const block = list[k];
-          if (!mask[other + block]) continue;
-          const end = start[block + 1];
-          for (let q = start[block]; q < end; q++) sum += A[a + q] * A[c + q];
+          const rows = list[k];
+          if (!mask[other + rows]) continue;
+          const end = start[rows + 1];
+          for (let q = start[rows]; q < end; q++) sum += A[a + q] * A[c + q];
         }
         gram.set(ci, cj, sum);
         return sum;
       },
       gradient(x, w) {
         residual.set(b);
-        for (let p = 0; p < n; p++) {
-          const xp = x[p];
-          if (xp === 0) continue;
-          const col = p * n, list = columnBlocks[p];
+        for (let i = 0; i < m; i++) {
+          const xi = x[i];
+          if (xi === 0) continue;
+          const col = vars[i] * n, list = columnBlocks[vars[i]];
           for (let k = 0; k < list.length; k++) {
             const end = start[list[k] + 1];
-            for (let q = start[list[k]]; q < end; q++) residual[q] -= A[col + q] * xp;
+            for (let q = start[list[k]]; q < end; q++) residual[q] -= A[col + q] * xi;
           }
         }
-        for (let p = 0; p < n; p++) w[p] = blockDot(A, p * n, residual, 0, columnBlocks[p], start);
+        for (let i = 0; i < m; i++) w[i] = blockDot(A, vars[i] * n, residual, 0, columnBlocks[vars[i]], start);
       },
       conflicts(i, j) {
-        const a = 3 * order[i], c = 3 * order[j];
+        const a = 3 * order[vars[i]], c = 3 * order[vars[j]];
         return l[a] * l[c] + l[a + 1] * l[c + 1] + l[a + 2] * l[c + 2] > cos;
       },
-    }, { initial, batch: Math.max(1, Math.round(n * BATCH_FRACTION)), maxIterations: passes, tolerance: TOLERANCE * fMax });
-    return x;
+    }, { initial, batch: Math.max(1, Math.round(m * BATCH_FRACTION)), tolerance: TOLERANCE * fMax, maxIterations: passes });
+    const out = previous;
+    for (let i = 0; i < m; i++) out[vars[i]] = x[i];
+    return out;
   }
 
   /**

@@ -65,7 +65,7 @@ function blocked(sources: SourcePowers) {
 
 /** P(ρ) = Σ_u K(ρ · d_u) E_u, RGB, at each of `count` directions (3 per point) into out. */
 export function shadeDirections(rho: Float64Array, count: number, sources: SourcePowers, kernel: LobeKernel, out: Float64Array): void {
-  const { d, e, start, axis, behind, blocks } = blocked(sources);
+  const { d, e: e3, start, axis, behind, blocks } = blocked(sources);
   const k = new Float64Array(sources.count);
   // The sources a point sees (blocks not wholly behind it), as index ranges.
   const ranges = new Int32Array(2 * blocks);
@@ -78,14 +78,38 @@ export function shadeDirections(rho: Float64Array, count: number, sources: Sourc
       else { ranges[2 * seen] = start[q]; ranges[2 * seen + 1] = start[q + 1]; seen++; }
     }
     let r = 0, g = 0, b = 0;
+    // K written out per closed form (the same arithmetic as kernelAt and the kernel closure).
+    const form = kernel.form;
     for (let q = 0; q < seen; q++) {
       const first = ranges[2 * q], end = ranges[2 * q + 1];
-      kernelAt(kernel, x, y, z, d, null, first, end - first, k);
-      for (let u = first, j = 0; u < end; u++, j++) {
-        const w = k[j];
-        r += w * e[3 * u];
-        g += w * e[3 * u + 1];
-        b += w * e[3 * u + 2];
+      if (form?.kind === 'phong') {
+        const { scale, exponent } = form;
+        for (let u = first; u < end; u++) {
+          const c = x * d[3 * u] + y * d[3 * u + 1] + z * d[3 * u + 2];
+          if (!(c > 0)) continue;
+          let power = 1, base = c;
+          for (let e = exponent; e > 0; e >>>= 1) {
+            if (e & 1) power *= base;
+            base *= base;
+          }
+          const w = scale * power;
+          r += w * e3[3 * u]; g += w * e3[3 * u + 1]; b += w * e3[3 * u + 2];
+        }
+      } else if (form?.kind === 'ggx') {
+        const { scale, half } = form;
+        for (let u = first; u < end; u++) {
+          const c = x * d[3 * u] + y * d[3 * u + 1] + z * d[3 * u + 2];
+          if (!(c > 0)) continue;
+          const t = half * (1 + c) + 1;
+          const w = (scale * c) / (t * t);
+          r += w * e3[3 * u]; g += w * e3[3 * u + 1]; b += w * e3[3 * u + 2];
+        }
+      } else {
+        kernelAt(kernel, x, y, z, d, null, first, end - first, k);
+        for (let u = first, j = 0; u < end; u++, j++) {
+          const w = k[j];
+          r += w * e3[3 * u]; g += w * e3[3 * u + 1]; b += w * e3[3 * u + 2];
+        }
       }
     }
     out[3 * i] = r;
