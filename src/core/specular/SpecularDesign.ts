@@ -7,29 +7,37 @@
 // painted in, exactly as DiffuseDesign treats its rows). The shading of specularShading.ts is
 //   S_i = k_s ⊙ g(μ_i) P(ρ_i),   P(ρ) = Σ_u K(ρ · d_u) E_u   (the source level's texel powers).
 // The mirror directions are grouped into cells (mirrorCells.ts: a cube grid at 0.45 of the lobe's
-// half-maximum angle). Each occupied cell c holds one light, the footprint b̂_c of lightFootprint.ts
-// along ℓ_c (its centroid, or its outermost member at the painted region's edge) with intensity
-// w_c (RGB), and is one row of the fit: its members' weights W_c = Σ g_i², their g²-weighted
-// centroid ρ̄_c, and target τ_c = Σ g_i t_i / W_c (t_i = colour_i / k_s), so that
+// half-maximum angle h; inside the painted region — a coarse cell of 2 × 2 whose eight neighbours
+// hold paint too — the four make one unit). Each unit c holds one light along ℓ_c (its centroid,
+// or its outermost member at the painted region's edge) with intensity w_c (RGB): a unit of one
+// point keeps that point's footprint light b̂ of lightFootprint.ts, a unit of many a bilinear
+// light on the source level (bilinearSourceFootprint). And it is one row of the fit: its members'
+// weights W_c = Σ g_i², their g²-weighted centroid ρ̄_c, and target τ_c = Σ g_i t_i / W_c
+// (t_i = colour_i / k_s), so that
 //   Σ_{i ∈ c} (g_i a(ρ_i)·w − t_i)² ≈ W_c (a(ρ̄_c)·w − τ_c)² + const,
-// exact when a cell holds one point and to first order in the cell's spread otherwise (the
-// centroid cancels the linear term). a_d(ρ) = Σ_u p_du K(ρ · d_u), p_du the share of light d's
-// power in source texel u. Per channel the intensities solve
+// exact when a unit holds one point and to first order in its spread otherwise (the centroid
+// cancels the linear term). a_d(ρ) = Σ_u p_du K(ρ · d_u), p_du the share of light d's power in
+// source texel u. Per channel the intensities solve
 //   min Σ_c W_c (a(ρ̄_c)·w − τ_c)²  subject to  w ≥ 0
 // on the n × n matrix A_cd = √W_c a_d(ρ̄_c) by Lawson–Hanson (nnls.ts), several variables entering
-// per gradient (batch, lights closer than the half-maximum angle never together), with the normal
-// matrix's entries kept between solves (GramCache). A sparse design (points 0.7 h apart or more)
-// is therefore exactly the one-light-per-painted-point solve of denseSpecularSolve.ts; a broad
-// sheen of thousands of vertices costs what its cells cost: n is at most the number of cells the
-// strokes reach (1,600 for Phong 20), and memory is n² doubles for A.
-// Where a non-negative exact solution exists the fit is exact; otherwise it is the least-squares
-// best, and solve().fit reports how close it came at every painted vertex (specularFit.ts).
+// per gradient (batch, lights closer than two half-maximum angles never together), stopping when
+// no light left out would lower the fit at 1e-7 of the initial rate, with the normal matrix's
+// entries kept between solves (GramCache) and rows in blocks of nearby directions so products
+// skip what lies behind a light (K = 0 there). A sparse design (points 0.7 h apart or more) is
+// therefore exactly the one-light-per-painted-point solve of denseSpecularSolve.ts; a broad sheen
+// of thousands of vertices costs what its units cost: n is at most the number of cells the strokes
+// reach (about 1,900 for Phong 20; a broad 8,000-vertex sheen makes ~600 units), and memory is n²
+// doubles for A. Where a non-negative exact solution exists the fit is exact; otherwise it is the
+// least-squares best, and solve().fit reports how close it came at every painted vertex
+// (specularFit.ts).
 //
-// Incremental: a vertex that changes hands moves between cells; at the next solve only the cells
-// whose members changed (and the neighbours of cells that appeared or emptied, whose lights may
-// move to or from the edge) recompute their row and column of A — O(n · footprint) each — and
-// the Gram cache gets a rank-two correction per changed row, so a painted segment costs that plus
-// a warm-started NNLS, not a rebuild.
+// Incremental: a vertex that changes hands moves between cells; at the next solve only the units
+// whose members changed (and the neighbours of cells that filled or emptied, whose lights may move
+// to or from the edge) recompute their row and column of A — O(n · footprint) each — and the Gram
+// cache gets a rank-two correction per changed row, so a painted segment costs that plus a
+// warm-started NNLS, not a rebuild. A live update (`live`) goes further: it re-solves only the
+// lights within LIVE_RADIUS of what changed, the others held — block coordinate descent, exact for
+// the block — and estimates the fit at the units; the next full solve settles the whole.
 
 import type { Quaternion, Stroke } from '../formats/Session.ts';
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
@@ -251,7 +259,8 @@ export class SpecularDesign {
    * Solves the intensities and builds the cube; `rotation` is the session rotation. By default
    * the NNLS starts from the previous intensities (cheap while painting); `warmStart: false`
    * solves from scratch, exactly as a fresh design of the same strokes does (for exports that
-   * must match the command line light for light — the fit is the same either way).
+   * must match the command line light for light — the fits agree to the NNLS's stopping
+   * tolerance either way). `live`: a painting update (see the header), fit estimated.
    */
   solve(rotation: Quaternion, options: { warmStart?: boolean; live?: boolean } = {}): SpecularLighting {
     const live = options.live === true;
