@@ -7,7 +7,7 @@ import type { Download, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
-import { targetRadianceFromPick } from '../src/app/colorPick.ts';
+import { targetRadianceFromPick } from '../src/core/color/colorPick.ts';
 import {
   autosavedText, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, setAutosavedText, solveCount,
   statusText, viewportGrid, waitForComputedTransfer, waitForSolves, withApp,

@@ -5,7 +5,7 @@ import { readFileSync } from 'node:fs';
 import type { Download, Page } from 'playwright-core';
 import { evalSHSum } from '../src/core/sh/basis.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
-import { displayColor } from '../src/app/colorPick.ts';
+import { displayColor } from '../src/core/color/colorPick.ts';
 import { FRAMING_DIRECTION } from '../src/render/framing.ts';
 import {
   BACKGROUND, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot,

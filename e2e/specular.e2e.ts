@@ -16,7 +16,7 @@ import { verticalCrossDirection } from '../src/core/specular/cubeLayouts.ts';
 import { latLongDirection } from '../src/core/sh/latlong.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { vertexMirror } from '../src/core/specular/specularShading.ts';
-import { linearToSrgb, srgbToLinear } from '../src/app/colorPick.ts';
+import { linearToSrgb, srgbToLinear } from '../src/core/color/colorPick.ts';
 import {
   cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, viewportGrid,
   waitForSolves, type RGB, withApp,

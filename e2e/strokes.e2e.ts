@@ -9,7 +9,7 @@ import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Stroke } from '../src/core/formats/Session.ts';
 import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
 import { surfacePointPosition } from '../src/core/strokes/surfacePoint.ts';
-import { targetRadianceFromPick } from '../src/app/colorPick.ts';
+import { targetRadianceFromPick } from '../src/core/color/colorPick.ts';
 import {
   autosavedText, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText,
   viewportGrid, waitForSolves, type RGB, withApp,

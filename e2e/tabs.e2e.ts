@@ -8,7 +8,7 @@ import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Session } from '../src/core/formats/Session.ts';
-import { albedoFromHex, targetRadianceFromPick } from '../src/app/colorPick.ts';
+import { albedoFromHex, targetRadianceFromPick } from '../src/core/color/colorPick.ts';
 import { LEGACY_SESSION_KEY, TAB_DESIGN_KEY, designInfoKey, designKey } from '../src/app/autosave.ts';
 import {
   TEST_SAMPLES, autosavedText, baseUrl, cornerSquare, drag, frames, launch, line, modelBox, newContext, pickColor, screenshot,

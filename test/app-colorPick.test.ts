@@ -1,6 +1,6 @@
 import { describe, expect, test } from 'vitest';
 import { Color, SRGBColorSpace } from 'three';
-import { albedoFromHex, displayColor, formatHexColor, hexFromAlbedo, linearToSrgb, parseHexColor, srgbToLinear, targetRadianceFromPick } from '../src/app/colorPick.ts';
+import { albedoFromHex, displayColor, formatHexColor, hexFromAlbedo, linearToSrgb, parseHexColor, srgbToLinear, targetRadianceFromPick } from '../src/core/color/colorPick.ts';
 
 describe('colour picking and the display transform', () => {
   test('sRGB curve agrees with three.js ColorManagement at every 8-bit code', () => {

@@ -14,12 +14,12 @@ import type { Quaternion, Session, Stroke, SurfacePoint, Vec3 } from '../src/cor
 import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
 import { DesignDocument, applyEdit, DesignEditError, type DesignEdit } from '../src/app/DesignDocument.ts';
 import { freshStrokeId, type DesignState, type LoadedModel } from '../src/app/DesignState.ts';
-import { targetRadianceFromPick } from '../src/app/colorPick.ts';
+import { targetRadianceFromPick } from '../src/core/color/colorPick.ts';
 import { recoloured, renamed, strokeUi, withHidden, withPickedColor } from '../src/app/strokeUi.ts';
 import { sameRotation, withAngle } from '../src/app/rotationFields.ts';
-import { withPaintingView } from '../src/app/paintingView.ts';
+import { withPaintingView } from '../src/core/strokes/paintingView.ts';
 import { withLobeChange } from '../src/app/ui/SpecularPanel.ts';
-import { albedoFromHex } from '../src/app/colorPick.ts';
+import { albedoFromHex } from '../src/core/color/colorPick.ts';
 import { ggxRoughnessMatchingShininess } from '../src/core/specular/SpecularMaterial.ts';
 
 const tinyMesh: TriangleMesh = { positions: new Float32Array(9), normals: new Float32Array(9), indices: new Uint32Array([0, 1, 2]) };

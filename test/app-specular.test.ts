@@ -26,7 +26,7 @@ import {
   LOBE_KERNEL_BODY, VIEW_SCALE_BODY, cubeFaceDirectionGlsl, lobeUniforms, packSources, prefilterFaceSize,
 } from '../src/render/specularShading.glsl.ts';
 import { interpolateView, ease, slerpUnit } from '../src/render/CameraFlight.ts';
-import { paintingViewOf, withPaintingView, type PaintingView } from '../src/app/paintingView.ts';
+import { paintingViewOf, withPaintingView, type PaintingView } from '../src/core/strokes/paintingView.ts';
 import { withLobeChange } from '../src/app/ui/SpecularPanel.ts';
 import { SpecularEngine, mergeTargets, specularMaterialChanged } from '../src/app/SpecularEngine.ts';
 import { environmentFiles } from '../src/app/specularExport.ts';

@@ -6,7 +6,7 @@ import { parseSession, serializeSession } from '../src/core/formats/sessionFile.
 import { planeGrid } from '../src/core/mesh/primitives.ts';
 import { diffusePaintTargets } from '../src/core/strokes/paintTargets.ts';
 import { surfacePointPosition } from '../src/core/strokes/surfacePoint.ts';
-import { targetRadianceFromPick } from '../src/app/colorPick.ts';
+import { targetRadianceFromPick } from '../src/core/color/colorPick.ts';
 import { isHidden, recoloured, relativeIntensity, renamed, strokeUi, visibleStrokes, withHidden, withPickedColor } from '../src/app/strokeUi.ts';
 import { strokeIndexAt } from '../src/app/strokePicking.ts';
 import { nearestEdge } from '../src/app/tools/StrokeDrag.ts';

@@ -13,7 +13,7 @@ import { multiplyQuaternions } from '../core/rotation/quaternion.ts';
 import { CornerSphere } from '../render/CornerSphere.ts';
 import { Viewport } from '../render/Viewport.ts';
 import type { SurfaceHit } from '../render/SurfacePicker.ts';
-import { targetRadianceFromPick } from './colorPick.ts';
+import { targetRadianceFromPick } from '../core/color/colorPick.ts';
 import { DesignEngine, type SolveReport } from './DesignEngine.ts';
 import { freshStrokeId, type DesignState, type LoadedModel } from './DesignState.ts';
 import { DesignDocument, applyEdit, type DesignEdit } from './DesignDocument.ts';
@@ -27,7 +27,7 @@ import { bindKeys } from './keyboard.ts';
 import { readPrefs, writePrefs, type Prefs } from './prefs.ts';
 import { EXPORT_WIDTH, baseName, download, isMeshFileName, modelFromFiles } from './files.ts';
 import { cubeFiles, environmentFiles, type CubeFileFormat, type CubeLayout, type OutputFile } from './specularExport.ts';
-import { paintingViewOf } from './paintingView.ts';
+import { paintingViewOf } from '../core/strokes/paintingView.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
 import { installDebugHook } from './debugHook.ts';
 import {

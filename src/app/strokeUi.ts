@@ -9,7 +9,7 @@
 // Every helper returns a new stroke and leaves its argument alone (history snapshots share strokes).
 
 import type { Stroke } from '../core/formats/Session.ts';
-import { formatHexColor, linearToSrgb, parseHexColor, srgbToLinear, targetRadianceFromPick } from './colorPick.ts';
+import { formatHexColor, linearToSrgb, parseHexColor, srgbToLinear, targetRadianceFromPick } from '../core/color/colorPick.ts';
 
 export interface StrokeUi {
   hex: string;

@@ -6,7 +6,7 @@
 
 import type { PerspectiveCamera } from 'three';
 import type { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { PaintingView } from '../app/paintingView.ts';
+import type { PaintingView } from '../core/strokes/paintingView.ts';
 
 export const FLIGHT_SECONDS = 0.4;
 

@@ -20,7 +20,7 @@ import { SpecularCubeTexture } from './SpecularCubeTexture.ts';
 import { CameraFlight } from './CameraFlight.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
 import type { Quaternion } from '../core/formats/Session.ts';
-import type { PaintingView } from '../app/paintingView.ts';
+import type { PaintingView } from '../core/strokes/paintingView.ts';
 
 /** Background, as the sRGB code values the page's CSS uses for the viewport (#2a2d33). */
 export const VIEWPORT_BACKGROUND_SRGB = [0x2a, 0x2d, 0x33] as const;

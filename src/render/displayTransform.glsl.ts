@@ -3,7 +3,7 @@
 // target is linear and three.js adds no conversion of its own (ShaderMaterial without
 // <colorspace_fragment>, renderer.outputColorSpace = LinearSRGBColorSpace), so it is applied once.
 
-import { SRGB } from '../app/colorPick.ts';
+import { SRGB } from '../core/color/colorPick.ts';
 import { glslFloat } from './glslFloat.ts';
 
 export const displayTransformGlsl = /* glsl */ `

@@ -8,7 +8,7 @@
 
 import type { Stroke } from '../../core/formats/Session.ts';
 import { DiffuseBrushTool, type BrushHost } from './DiffuseBrushTool.ts';
-import { withPaintingView, type PaintingView } from '../paintingView.ts';
+import { withPaintingView, type PaintingView } from '../../core/strokes/paintingView.ts';
 
 export interface SpecularBrushHost extends BrushHost {
   /** The camera now: the view a stroke started now is painted from. */

@@ -6,7 +6,7 @@
 
 import type { SpecularLighting } from '../../core/specular/SpecularLighting.ts';
 import { cubeToVerticalCross, downsampleCube, verticalCrossDirection } from '../../core/specular/cubeLayouts.ts';
-import { linearToSrgb } from '../colorPick.ts';
+import { linearToSrgb } from '../../core/color/colorPick.ts';
 
 /** Largest face size drawn. */
 export const MAX_SHOWN_FACE = 256;

@@ -10,7 +10,7 @@ import { isIdentityRotation } from '../../core/design/lightingRotation.ts';
 import { ROTATION_AXES, anglesInDegrees, formatDegrees, type RotationAxis } from '../rotationFields.ts';
 import type { DesignEdit } from '../DesignDocument.ts';
 import { triangleCount, vertexCount } from '../../core/mesh/TriangleMesh.ts';
-import { albedoFromHex, hexFromAlbedo } from '../colorPick.ts';
+import { albedoFromHex, hexFromAlbedo } from '../../core/color/colorPick.ts';
 import type { LoadedModel } from '../DesignState.ts';
 import { baseName } from '../files.ts';
 import type { Prefs } from '../prefs.ts';

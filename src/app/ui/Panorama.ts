@@ -2,7 +2,7 @@
 // at +X) in a 2D canvas of the panel, drawn with shToLatLong and the display transform.
 
 import { shToLatLong } from '../../core/sh/latlong.ts';
-import { linearToSrgb } from '../colorPick.ts';
+import { linearToSrgb } from '../../core/color/colorPick.ts';
 
 export class Panorama {
   private pending: { coefficients: ArrayLike<number>; bands: number; exposure: number } | null = null;

@@ -8,7 +8,7 @@ import type { Material, Session } from '../../core/formats/Session.ts';
 import {
   DEFAULT_SPECULAR_FACE_SIZE, MIN_ROUGHNESS, ggxRoughnessMatchingShininess, specularFaceSizeOf, specularMaterialOf, withSpecularMaterial, type SpecularMaterial,
 } from '../../core/specular/SpecularMaterial.ts';
-import { albedoFromHex, hexFromAlbedo } from '../colorPick.ts';
+import { albedoFromHex, hexFromAlbedo } from '../../core/color/colorPick.ts';
 import type { CubeFileFormat, CubeLayout } from '../specularExport.ts';
 
 export interface SpecularControls {
