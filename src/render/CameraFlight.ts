@@ -1,4 +1,4 @@
-// A smooth camera move to a stored view (a specular stroke's painting view, app/paintingView.ts):
+// A smooth camera move to a stored view (a specular stroke's painting view, core/strokes/paintingView.ts):
 // about 0.4 s, eased, orbiting about a moving target — the direction from target to camera turns
 // along the great circle (slerp), the distance changes geometrically, target and field of view
 // linearly — so the camera never cuts through the model on the way. Any user camera gesture

@@ -1,5 +1,5 @@
 // The display transform of docs/conventions.md on the GPU: ×2^exposure, no tone map, sRGB transfer
-// function. Constants come from src/app/colorPick.ts, whose CPU twin the tests check. The render
+// function. Constants come from src/core/color/colorPick.ts, whose CPU twin the tests check. The render
 // target is linear and three.js adds no conversion of its own (ShaderMaterial without
 // <colorspace_fragment>, renderer.outputColorSpace = LinearSRGBColorSpace), so it is applied once.
 

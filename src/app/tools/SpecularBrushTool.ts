@@ -1,7 +1,7 @@
 // The Specular brush (paper §3.1): painted like the Diffuse brush — a left-drag lays a surface
 // path with a radius — but the stroke is `kind: 'specular'` and carries the eye it was painted
 // from (the camera position when the press began, in model coordinates) and the rest of that
-// view (app/paintingView.ts), so the design can back-project it (§4.2) and Select stroke can fly
+// view (core/strokes/paintingView.ts), so the design can back-project it (§4.2) and Select stroke can fly
 // the camera back to it. Its colour is the highlight's own radiance, added to the diffuse shading.
 // The gesture itself is DiffuseBrushTool's (one implementation of painting); this tool gives it a
 // host that turns each stroke it reports into a specular one.
