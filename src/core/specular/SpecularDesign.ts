@@ -934,9 +934,13 @@ export class SpecularDesign {
    */
   private solveChannel(targets: Float64Array, channel: number, warm: boolean, block: Int32Array | null, passes: number | undefined): Float64Array {
     const n = this.order.length, A = this.A, order = this.order, gram = this.gram;
-    const start = this.bucketStart, blocks = start.length - 1, columnBlocks = this.columnBlocks, mask = this.columnMask;
+    const start = this.bucketStart, columnBlocks = this.columnBlocks;
     const vars = block ?? Int32Array.from({ length: n }, (_, p) => p);
     const m = vars.length;
+    // Each column's nonzero row blocks, runs of adjacent blocks merged: [first, end) row ranges
+    // (the same rows in the same order as the block lists, in fewer and longer loops).
+    const ranges = new Array<Int32Array>(n);
+    for (let p = 0; p < n; p++) ranges[p] = rowRanges(columnBlocks[p], start);
     const previous = new Float64Array(n);
     if (warm) for (let p = 0; p < n; p++) previous[p] = this.weights[3 * order[p] + channel];
     const b = new Float64Array(n);
@@ -947,15 +951,15 @@ export class SpecularDesign {
       for (let p = 0; p < n; p++) {
         const xp = previous[p];
         if (inBlock[p] || xp === 0) continue;
-        const col = p * n, list = columnBlocks[p];
-        for (let k = 0; k < list.length; k++) {
-          const end = start[list[k] + 1];
-          for (let q = start[list[k]]; q < end; q++) b[q] -= A[col + q] * xp;
+        const col = p * n, list = ranges[p];
+        for (let k = 0; k < list.length; k += 2) {
+          const end = list[k + 1];
+          for (let q = list[k]; q < end; q++) b[q] -= A[col + q] * xp;
         }
       }
     }
     const f = new Float64Array(m);
-    for (let i = 0; i < m; i++) f[i] = blockDot(A, vars[i] * n, b, 0, columnBlocks[vars[i]], start);
+    for (let i = 0; i < m; i++) f[i] = rangeDot(A, vars[i] * n, b, ranges[vars[i]]);
     const initial = new Float64Array(m);
     for (let i = 0; i < m; i++) initial[i] = previous[vars[i]];
     // Keep the Gram cache to the lights that start passive and a margin for those that enter.
@@ -974,14 +978,15 @@ export class SpecularDesign {
         const ci = order[pi], cj = order[pj];
         const cached = gram.get(ci, cj);
         if (cached !== undefined) return cached;
-        // Only row blocks where both columns have entries: K is 0 behind each light.
+        // Only rows where both columns have entries (K is 0 behind each light): the overlaps of
+        // their row ranges, which are whole blocks, so these are the blocks both list.
         let sum = 0;
-        const a = pi * n, c = pj * n, list = columnBlocks[pi], other = pj * blocks;
-        for (let k = 0; k < list.length; k++) {
-          const rows = list[k];
-          if (!mask[other + rows]) continue;
-          const end = start[rows + 1];
-          for (let q = start[rows]; q < end; q++) sum += A[a + q] * A[c + q];
+        const a = pi * n, c = pj * n, ri = ranges[pi], rj = ranges[pj];
+        for (let u = 0, v = 0; u < ri.length && v < rj.length;) {
+          const first = ri[u] > rj[v] ? ri[u] : rj[v];
+          const end = ri[u + 1] < rj[v + 1] ? ri[u + 1] : rj[v + 1];
+          for (let q = first; q < end; q++) sum += A[a + q] * A[c + q];
+          if (ri[u + 1] < rj[v + 1]) u += 2; else v += 2;
         }
         gram.set(ci, cj, sum);
         return sum;
@@ -991,13 +996,13 @@ export class SpecularDesign {
         for (let i = 0; i < m; i++) {
           const xi = x[i];
           if (xi === 0) continue;
-          const col = vars[i] * n, list = columnBlocks[vars[i]];
-          for (let k = 0; k < list.length; k++) {
-            const end = start[list[k] + 1];
-            for (let q = start[list[k]]; q < end; q++) residual[q] -= A[col + q] * xi;
+          const col = vars[i] * n, list = ranges[vars[i]];
+          for (let k = 0; k < list.length; k += 2) {
+            const end = list[k + 1];
+            for (let q = list[k]; q < end; q++) residual[q] -= A[col + q] * xi;
           }
         }
-        for (let i = 0; i < m; i++) w[i] = blockDot(A, vars[i] * n, residual, 0, columnBlocks[vars[i]], start);
+        for (let i = 0; i < m; i++) w[i] = rangeDot(A, vars[i] * n, residual, ranges[vars[i]]);
       },
       conflicts(i, j) {
         const a = 3 * order[vars[i]], c = 3 * order[vars[j]];
@@ -1114,12 +1119,24 @@ function sameVector(a?: readonly number[], b?: readonly number[]): boolean {
   return a.length === b.length && a.every((x, i) => x === b[i]);
 }
 
-/** Σ over the listed row blocks of a[ao + q] · b[bo + q]. */
-function blockDot(a: Float64Array, ao: number, b: Float64Array, bo: number, list: Int32Array, start: Int32Array): number {
-  let sum = 0;
+/** The rows of the listed blocks (ascending) as [first, end) ranges, adjacent blocks merged. */
+function rowRanges(list: Int32Array, start: Int32Array): Int32Array {
+  const out: number[] = [];
   for (let k = 0; k < list.length; k++) {
-    const end = start[list[k] + 1];
-    for (let q = start[list[k]]; q < end; q++) sum += a[ao + q] * b[bo + q];
+    const first = start[list[k]], end = start[list[k] + 1];
+    if (first === end) continue;
+    if (out.length > 0 && out[out.length - 1] === first) out[out.length - 1] = end;
+    else out.push(first, end);
+  }
+  return Int32Array.from(out);
+}
+
+/** Σ over the row ranges of a[ao + q] · b[q]. */
+function rangeDot(a: Float64Array, ao: number, b: Float64Array, ranges: Int32Array): number {
+  let sum = 0;
+  for (let k = 0; k < ranges.length; k += 2) {
+    const end = ranges[k + 1];
+    for (let q = ranges[k]; q < end; q++) sum += a[ao + q] * b[q];
   }
   return sum;
 }
