@@ -36,8 +36,9 @@
 // to or from the edge) recompute their row and column of A — O(n · footprint) each — and the Gram
 // cache gets a rank-two correction per changed row, so a painted segment costs that plus a
 // warm-started NNLS, not a rebuild. A live update (`live`) goes further: it re-solves only the
-// lights within LIVE_RADIUS of what changed, the others held — block coordinate descent, exact for
-// the block — and estimates the fit at the units; the next full solve settles the whole.
+// lights within LIVE_RADIUS of what changed (the nearest half where that is most of a large
+// design), the others held — block coordinate descent, exact for the block — and estimates the
+// fit at the units; the next full solve settles the whole.
 
 import type { Quaternion, Stroke } from '../formats/Session.ts';
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
@@ -78,6 +79,8 @@ const TOLERANCE = 1e-7;
 const LIVE_RADIUS = 2.5;
 /** … with at most this many NNLS gradient evaluations. */
 const LIVE_PASSES = 2;
+/** Below this many lights a live update whose block is most of them re-solves them all. */
+const SMALL_DESIGN = 128;
 /** Lights entering together are at least this many half-maximum angles apart. */
 const CONFLICT_ANGLE = 2;
 
@@ -909,7 +912,8 @@ export class SpecularDesign {
    * The lights (canonical positions) a live update re-solves: those within LIVE_RADIUS half-maximum
    * angles of a row or light that changed since the last solve — block coordinate descent, each
    * update exact for its block given the other lights, the stroke's end settling the whole; null
-   * (all of them) when nothing moved (a recolour changes every target) or the block is most of it.
+   * (all of them) when nothing moved (a recolour changes every target) or, in a small design, the
+   * block is most of it; in a large one then the half nearest what changed.
    */
   private liveBlock(): Int32Array | null {
     const n = this.order.length;
@@ -923,7 +927,17 @@ export class SpecularDesign {
         if (l[c] * touched[k] + l[c + 1] * touched[k + 1] + l[c + 2] * touched[k + 2] > cos) { chosen.push(p); break; }
       }
     }
-    return chosen.length > n / 2 ? null : Int32Array.from(chosen);
+    if (chosen.length <= n / 2) return Int32Array.from(chosen);
+    if (n < SMALL_DESIGN) return null;
+    // Most of the lights are near what changed (a broad lobe): the half nearest it, as the block's
+    // cost grows with the cube of its lit lights and the far ones move least.
+    const nearest = new Float64Array(n).fill(-2);
+    for (const p of chosen) {
+      const c = 3 * order[p];
+      for (let k = 0; k < touched.length; k += 3) nearest[p] = Math.max(nearest[p], l[c] * touched[k] + l[c + 1] * touched[k + 1] + l[c + 2] * touched[k + 2]);
+    }
+    chosen.sort((a, b) => nearest[b] - nearest[a] || a - b);
+    return Int32Array.from(chosen.slice(0, Math.floor(n / 2))).sort();
   }
 
   /**
