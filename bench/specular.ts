@@ -10,8 +10,8 @@
 //   - the same against today's one-light-per-painted-point design, measured in the same run at
 //     the counts it can reach (its k × k matrix is 8k² bytes, and a solve at 8,000 takes minutes):
 //     the dense solve (denseSpecularSolve) on the 1,000 and 2,000 painted vertices nearest the
-//     stroke's middle, with both fits, and the old incremental design's live drag up to ~600
-//     painted vertices, next to the new design's drag over the same updates.
+//     stroke's middle, with both fits, and a live drag up to ~600 painted vertices re-solved by
+//     the dense solve at every update, next to the new design's drag over the same updates.
 //
 // Run alone: npx tsx bench/specular.ts
 import { readFileSync } from 'node:fs';
@@ -23,7 +23,6 @@ import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { denseSpecularSolve } from '../src/core/specular/denseSpecularSolve.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
 import type { SpecularFit } from '../src/core/specular/SpecularLighting.ts';
-import { DenseSpecularDesign } from './denseSpecularDesign.ts';
 import { median, percentile } from './stats.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
@@ -149,24 +148,24 @@ export async function specularBench(log: (line: string) => void): Promise<void> 
         `cells ${ms(cellsMs)} ms (${(denseMs / cellsMs).toFixed(0)}× faster), fit ${fitText(cells.lighting.fit, PAINTED)}`);
     }
 
-    // Today's incremental design on a live drag with a narrow brush, while it stays under a second
-    // an update (to ~600 painted), and the new one on the same updates.
+    // A live drag with a narrow brush, while the dense solve stays under a second an update (to
+    // ~600 painted): the dense solve from scratch at every update (today's design warm-started its
+    // NNLS, so it was somewhat quicker than this), and the new design's live update.
     const narrow = (points: number): Stroke => ({ ...stroke(points), radius: NARROW_RADIUS });
-    const old = new DenseSpecularDesign(mesh, material);
     const fresh = new SpecularDesign(mesh, material);
-    const oldUpdates: number[] = [], newUpdates: number[] = [];
-    for (let k = 1; k <= path.length && old.paintedVertexCount < 600; k++) {
+    const denseUpdates: number[] = [], newUpdates: number[] = [];
+    let densePainted = 0;
+    for (let k = 1; k <= path.length && densePainted < 600; k++) {
       let t = performance.now();
-      old.updateLastStroke(narrow(k));
-      old.solve(IDENTITY);
-      oldUpdates.push(performance.now() - t);
+      densePainted = denseSpecularSolve(mesh, [narrow(k)], material).fit.constrained;
+      denseUpdates.push(performance.now() - t);
       t = performance.now();
       fresh.updateLastStroke(narrow(k));
       fresh.solve(IDENTITY, { live: true });
       newUpdates.push(performance.now() - t);
     }
-    log(`live drag, brush radius ${NARROW_RADIUS}, ${oldUpdates.length} updates up to ${old.paintedVertexCount} painted: today's design median ${ms(median(oldUpdates))} ms, ` +
-      `last ${ms(oldUpdates[oldUpdates.length - 1])} ms, max ${ms(Math.max(...oldUpdates))} ms; cells median ${ms(median(newUpdates))} ms, max ${ms(Math.max(...newUpdates))} ms`);
+    log(`live drag, brush radius ${NARROW_RADIUS}, ${denseUpdates.length} updates up to ${densePainted} painted: dense solve per update median ${ms(median(denseUpdates))} ms, ` +
+      `last ${ms(denseUpdates[denseUpdates.length - 1])} ms, max ${ms(Math.max(...denseUpdates))} ms; cells median ${ms(median(newUpdates))} ms, max ${ms(Math.max(...newUpdates))} ms`);
 
     const p95 = percentile(updates, 0.95);
     verdicts.push(`${lobe}: solve of ${painted} painted ${ms(solveMs)} ms (< 300: ${solveMs < 300 ? 'MET' : 'NOT MET'}), ` +
