@@ -173,14 +173,14 @@ async function solves(page: Page): Promise<number> {
   return page.evaluate(() => Number(document.querySelector<HTMLCanvasElement>('canvas[aria-label="Viewport"]')?.dataset.solves ?? 0));
 }
 
-/** Ready: the opened file is the model, the design is ready, and a solve after the open is drawn. */
+/** Ready: the opened file is the model, a solve after the open on its computed transfer (not the preview) is drawn. */
 function readyState(arg: { name: string; before: number }): { ok: boolean; status: string } | false {
   const canvas = document.querySelector<HTMLCanvasElement>('canvas[aria-label="Viewport"]');
   const message = document.getElementById('status-message');
   const status = message?.textContent ?? '';
   if (message?.classList.contains('error')) return { ok: false, status };
   const readout = document.getElementById('model-readout')?.textContent ?? '';
-  if (readout.includes(arg.name) && canvas?.dataset.ready === 'true' && Number(canvas.dataset.solves ?? 0) > arg.before) return { ok: true, status };
+  if (readout.includes(arg.name) && canvas?.dataset.transfer === 'computed' && Number(canvas.dataset.solves ?? 0) > arg.before) return { ok: true, status };
   return false;
 }
 
@@ -269,12 +269,15 @@ async function runCase(url: string, mesh: MeshFile, bands: number, readyTimeoutM
     const cdp = await context.newCDPSession(page);
 
     await page.goto(new URL(`?samples=${SAMPLES}`, url).href);
-    await waitInPage(page, () => Number(document.querySelector<HTMLCanvasElement>('canvas[aria-label="Viewport"]')?.dataset.solves ?? 0) >= 1, null, STARTUP_TIMEOUT_MS, 'first solve of the built-in bunny');
+    await waitInPage(page, () => document.querySelector<HTMLCanvasElement>('canvas[aria-label="Viewport"]')?.dataset.transfer === 'computed', null, STARTUP_TIMEOUT_MS, 'the built-in bunny solved on its computed transfer');
     if ((await page.inputValue('#max-bands')) !== String(bands)) {
       // Before the big mesh, so that only one transfer of it is ever computed (bands = transfer bands).
       const before = await solves(page);
       await page.selectOption('#max-bands', String(bands));
-      await waitInPage(page, (before: number) => Number(document.querySelector<HTMLCanvasElement>('canvas[aria-label="Viewport"]')?.dataset.solves ?? 0) > before, before as never, STARTUP_TIMEOUT_MS, `the bunny re-solved at ${bands} bands`);
+      await waitInPage(page, (before: number) => {
+        const canvas = document.querySelector<HTMLCanvasElement>('canvas[aria-label="Viewport"]');
+        return Number(canvas?.dataset.solves ?? 0) > before && canvas?.dataset.transfer === 'computed';
+      }, before as never, STARTUP_TIMEOUT_MS, `the bunny re-solved at ${bands} bands on its computed transfer`);
     }
     await page.waitForTimeout(1000); // let the bunny's transfer settle (cache write) before the baseline
     const baseline = sampler.sample();

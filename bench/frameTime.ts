@@ -86,7 +86,7 @@ export async function frameTimeBench(log: (line: string) => void): Promise<void>
   try {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     await page.goto(new URL('?samples=16', url).href);
-    await waitForSolves(page, 1);
+    await page.waitForFunction(() => document.querySelector<HTMLCanvasElement>('canvas[aria-label="Viewport"]')?.dataset.transfer === 'computed', undefined, { timeout: 90_000 }); // not the preview
     let before = await solves(page);
     await page.getByLabel('Model file').setInputFiles(BUNNY);
     await waitForSolves(page, before + 1, 110_000);
