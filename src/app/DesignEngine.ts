@@ -54,6 +54,13 @@ export interface SolveParts {
 
 const BOTH: SolveParts = { diffuse: true, specular: true };
 
+/**
+ * Bands of the unshadowed preview transfer: the clamped cosine is almost wholly in l ≤ 2
+ * (Ramamoorthi & Hanrahan 2001: nine coefficients give irradiance to about 1 %), and more bands
+ * would cost V·B² floats beside the transfer being computed (543 MiB at 8 bands, 2.2 M vertices).
+ */
+const PREVIEW_BANDS = 3;
+
 export class DesignEngine {
   /** The state on screen (its transfer may still be on its way). */
   state: DesignState | null = null;
@@ -140,7 +147,7 @@ export class DesignEngine {
     let fresh = false;
     if (!serves(this.transfer) && !(this.pending && serves(this.pending))) {
       this.pending?.abort.abort();
-      if (!this.design) fresh = this.startPreview(next, want.bands);
+      if (!this.design) fresh = this.startPreview(next, Math.min(want.bands, PREVIEW_BANDS));
       const abort = new AbortController();
       const done = this.fetchTransfer(next.model, want, abort);
       this.pending = { model: next.model, options: want, abort, done };
