@@ -3,7 +3,8 @@
 // (radius 0.037 model units) that paints about 8,000 vertices its eye sees — with the default
 // Phong 20 and GGX 0.45 lobes and 128² faces:
 //   - the command line's solve: a fresh SpecularDesign, setStrokes, solve (exact fit included);
-//     wall time and the memory it holds (RSS and heap + array buffers, before → after);
+//     the median wall time of five (after one that compiles), and the memory one holds (RSS and
+//     heap + array buffers, before → after);
 //   - a live drag painting the stroke point by point: per update, updateLastStroke + the app's
 //     live solve (SpecularEngine: the lights near the change re-solved, fit estimated at the
 //     cells), median, p95 and max; then the settling solve the app runs when the stroke ends;
@@ -98,15 +99,24 @@ export async function specularBench(log: (line: string) => void): Promise<void> 
       design.setStrokes(strokes);
       return { design, lighting: design.solve(IDENTITY) };
     };
+    let t0 = performance.now();
     cli([stroke(path.length)]);
+    const firstMs = performance.now() - t0;
     const before = memory();
-    const t0 = performance.now();
+    t0 = performance.now();
     const { design, lighting } = cli([stroke(path.length)]);
-    const solveMs = performance.now() - t0;
+    const solveTimes = [performance.now() - t0];
     const after = memory();
+    for (let k = 0; k < 4; k++) {
+      t0 = performance.now();
+      cli([stroke(path.length)]);
+      solveTimes.push(performance.now() - t0);
+    }
+    const solveMs = median(solveTimes);
     const painted = design.paintedVertexCount;
     log(`solve (as \`illumbrush solve\`): ${painted} painted vertices seen from the eye → ${design.cellCountInUse} cells, ${lighting.lightCount} lights: ` +
-      `${ms(solveMs)} ms, +${(after.rss - before.rss).toFixed(0)} MiB resident (+${(after.held - before.held).toFixed(0)} MiB held); fit ${fitText(lighting.fit, PAINTED)}`);
+      `median ${ms(solveMs)} ms of ${solveTimes.length} (${solveTimes.map(ms).join(', ')}; the process's first, compiling, ${ms(firstMs)} ms), ` +
+      `+${(after.rss - before.rss).toFixed(0)} MiB resident (+${(after.held - before.held).toFixed(0)} MiB held); fit ${fitText(lighting.fit, PAINTED)}`);
 
     // A live drag painting it, as the app updates the light.
     const live = new SpecularDesign(mesh, material);

@@ -150,6 +150,30 @@ describe('a broad stroke on the full-resolution bunny', () => {
   const material: SpecularMaterial = { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] };
   const stroke = (points: number): Stroke => ({ id: 'drag', kind: 'specular', color: [PAINTED, PAINTED, PAINTED], eye, path: path.slice(0, points), radius: 0.02 });
 
+  it('a live update that paints nothing new keeps the light as it was; a recolour re-solves it', () => {
+    const live = new SpecularDesign(bunny, material);
+    const half = Math.floor(path.length / 2);
+    live.updateLastStroke(stroke(half));
+    const before = live.solve(IDENTITY, { live: true });
+    // The last point again: a zero-length segment inside what the stroke already painted.
+    live.updateLastStroke({ ...stroke(half), path: [...path.slice(0, half), path[half - 1]] });
+    const same = live.solve(IDENTITY, { live: true });
+    expect(Array.from(same.cube.data)).toEqual(Array.from(before.cube.data));
+    expect(same.fit).toEqual(before.fit);
+    live.solve(IDENTITY); // settled: the optimum for colour 2
+    // A new colour changes every target, with no row or light moved: the whole design re-solves.
+    live.updateLastStroke({ ...stroke(half), path: [...path.slice(0, half), path[half - 1]], color: [1, 1, 1] });
+    const recoloured = live.solve(IDENTITY, { live: true });
+    const fresh = new SpecularDesign(bunny, material);
+    fresh.setStrokes([{ ...stroke(half), color: [1, 1, 1] }]);
+    const reference = fresh.solve(IDENTITY);
+    // From the optimum for colour 2, half the targets: half the light, the optimum again.
+    let total = 0, difference = 0;
+    for (let k = 0; k < reference.cube.data.length; k++) { total += reference.cube.data[k]; difference += Math.abs(recoloured.cube.data[k] - reference.cube.data[k]); }
+    expect(total).toBeGreaterThan(0);
+    expect(difference / total).toBeLessThan(1e-3);
+  }, 60_000);
+
   it('painted point by point with live updates, it settles on the design a fresh one solves, light for light', () => {
     expect(path.length).toBeGreaterThan(20);
     const live = new SpecularDesign(bunny, material);

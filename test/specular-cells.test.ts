@@ -176,7 +176,7 @@ describe('kernelAt', () => {
 });
 
 describe('GramCache', () => {
-  it('row corrections keep every cached entry equal to the dot products recomputed from the changed matrix (property, seed 6080)', () => {
+  it('row corrections, several rows at once, keep every cached entry equal to the dot products recomputed from the changed matrix (property, seed 6080)', () => {
     fc.assert(fc.property(fc.integer({ min: 0, max: 2 ** 31 - 1 }), (seed) => {
       const random = mulberry32(seed);
       const rows = 12, columns = 9;
@@ -186,12 +186,13 @@ describe('GramCache', () => {
       const keys = [0, 2, 3, 5, 8]; // columns with cached entries (keys are column ids here)
       for (const i of keys) for (const j of keys) if (j <= i) cache.set(i, j, dot(i, j));
       for (let step = 0; step < 6; step++) {
-        const r = Math.floor(random() * rows);
+        // One to four distinct rows change at once.
+        const changed = [...new Set(Array.from({ length: 1 + Math.floor(random() * 4) }, () => Math.floor(random() * rows)))];
         const { keys: members, indices } = cache.members();
-        const before = Float64Array.from(members, (c) => A[c * rows + r]);
-        for (let c = 0; c < columns; c++) A[c * rows + r] = random() < 0.3 ? 0 : random() - 0.5;
-        const after = Float64Array.from(members, (c) => A[c * rows + r]);
-        cache.rowUpdate(indices, before, after);
+        const before = changed.map((r) => Float64Array.from(members, (c) => A[c * rows + r]));
+        for (const r of changed) for (let c = 0; c < columns; c++) A[c * rows + r] = random() < 0.3 ? 0 : random() - 0.5;
+        const after = changed.map((r) => Float64Array.from(members, (c) => A[c * rows + r]));
+        cache.rowsUpdate(indices, before, after);
       }
       // A changed column loses its entries; others stay right.
       cache.invalidate(3);

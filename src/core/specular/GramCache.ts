@@ -83,23 +83,41 @@ export class GramCache {
   }
 
   /**
-   * One row of the problem changed: `before[k]` and `after[k]` are its entries in the columns of
-   * members().keys[k]. Every known entry gets new_i new_j − old_i old_j.
+   * Rows of the problem changed: `before[r][k]` and `after[r][k]` are row r's entries in the
+   * columns of members().keys[k]. Every known entry gets Σ_r new_ri new_rj − old_ri old_rj.
    */
-  rowUpdate(indices: Int32Array, before: Float64Array, after: Float64Array): void {
+  rowsUpdate(indices: Int32Array, before: readonly Float64Array[], after: readonly Float64Array[]): void {
+    const rows = before.length, m = indices.length;
+    if (rows === 0) return;
+    // Column-major copies (a key's entries in the changed rows side by side, for contiguous sums),
+    // keeping only the keys some changed row touches: the others' entries do not change.
+    const active: number[] = [];
+    const newRows = new Float64Array(m * rows), oldRows = new Float64Array(m * rows);
+    for (let k = 0; k < m; k++) {
+      let any = false;
+      const at = active.length * rows;
+      for (let r = 0; r < rows; r++) {
+        const o = before[r][k], a = after[r][k];
+        oldRows[at + r] = o;
+        newRows[at + r] = a;
+        if (o !== 0 || a !== 0) any = true;
+      }
+      if (any) active.push(k);
+    }
     const c = this.capacity, H = this.H, known = this.known;
-    const m = indices.length;
-    for (let p = 0; p < m; p++) {
-      const a = indices[p], oa = before[p], na = after[p];
-      if (oa === 0 && na === 0) continue;
-      const row = a * c;
-      for (let q = 0; q < m; q++) {
-        const b = indices[q];
-        if (known[row + b]) H[row + b] += na * after[q] - oa * before[q];
+    // H and `known` are symmetric: each pair once, both halves written.
+    for (let u = 0; u < active.length; u++) {
+      const a = indices[active[u]], au = u * rows;
+      for (let v = u; v < active.length; v++) {
+        const b = indices[active[v]];
+        if (!known[a * c + b]) continue;
+        const bv = v * rows;
+        let sum = 0;
+        for (let r = 0; r < rows; r++) sum += newRows[au + r] * newRows[bv + r] - oldRows[au + r] * oldRows[bv + r];
+        H[a * c + b] += sum;
+        if (a !== b) H[b * c + a] += sum;
       }
     }
-    // The loop above updated (a, b) for rows a with a non-zero entry; (b, a) for those b whose
-    // own entries are both zero got nothing, but their change is zero too, so both halves agree.
   }
 
   private assign(key: number): number {

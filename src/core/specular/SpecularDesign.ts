@@ -21,7 +21,7 @@
 //   min Σ_c W_c (a(ρ̄_c)·w − τ_c)²  subject to  w ≥ 0
 // on the n × n matrix A_cd = √W_c a_d(ρ̄_c) by Lawson–Hanson (nnls.ts), several variables entering
 // per gradient (batch, lights closer than two half-maximum angles never together), stopping when
-// no light left out would lower the fit at 1e-7 of the initial rate, with the normal matrix's
+// no light left out would lower the fit at 1e-6 of the initial rate, with the normal matrix's
 // entries kept between solves (GramCache) and rows in blocks of nearby directions so products
 // skip what lies behind a light (K = 0 there). A sparse design (points 0.7 h apart or more) is
 // therefore exactly the one-light-per-painted-point solve of denseSpecularSolve.ts; a broad sheen
@@ -36,9 +36,9 @@
 // to or from the edge) recompute their row and column of A — O(n · footprint) each — and the Gram
 // cache gets a rank-two correction per changed row, so a painted segment costs that plus a
 // warm-started NNLS, not a rebuild. A live update (`live`) goes further: it re-solves only the
-// lights within LIVE_RADIUS of what changed (the nearest half where that is most of a large
-// design), the others held — block coordinate descent, exact for the block — and estimates the
-// fit at the units; the next full solve settles the whole.
+// lights within LIVE_RADIUS of what changed, at most LIVE_LIT lit ones nearest it, the others
+// held — block coordinate descent, exact for the block — and estimates the fit at the units
+// (nothing at all when nothing changed); the next full solve settles the whole.
 
 import type { Quaternion, Stroke } from '../formats/Session.ts';
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
@@ -72,13 +72,17 @@ const BLOCK_GRID = 3;
 /**
  * The NNLS stops when no light left out would lower the objective at a rate above this fraction of
  * the largest at the start: past that, broad designs spend most of the solve swapping near-equal
- * neighbours for the last fraction of a percent of the fit.
+ * neighbours for the last fraction of a percent of the fit (a broad 8,130-vertex sheen on the
+ * bunny: at 1e-7 instead, rms error 0.017 % of the paint instead of 0.035 % for Phong 20, 0.380 %
+ * instead of 0.382 % for GGX 0.45, in 30–40 % more time).
  */
-const TOLERANCE = 1e-7;
+const TOLERANCE = 1e-6;
 /** A live update re-solves the lights within this many half-maximum angles of what changed… */
 const LIVE_RADIUS = 2.5;
 /** … with at most this many NNLS gradient evaluations. */
 const LIVE_PASSES = 2;
+/** … and at most this many of them lit (the rest held). */
+const LIVE_LIT = 96;
 /** Below this many lights a live update whose block is most of them re-solves them all. */
 const SMALL_DESIGN = 128;
 /** Lights entering together are at least this many half-maximum angles apart. */
@@ -168,6 +172,8 @@ export class SpecularDesign {
   private readonly neighbours = new Int32Array(8);
   /** Directions (3 each) of the rows and lights that changed since the last solve, and the live block's reach. */
   private touched: number[] = [];
+  /** The right-hand sides of the last solve (cellTargets), to tell a live update that changed nothing. */
+  private solvedTargets: Float64Array = new Float64Array(0);
   private liveCos = 1;
 
   constructor(readonly mesh: TriangleMesh, material: SpecularMaterial, options: SpecularDesignOptions = {}) {
@@ -270,12 +276,13 @@ export class SpecularDesign {
     const warm = live || (options.warmStart ?? true);
     this.refresh(!warm);
     const n = this.order.length;
+    const targets = this.cellTargets();
     // A live update re-solves only the lights near what changed (the others held), see liveBlock.
-    const block = live ? this.liveBlock() : null;
+    const block = live ? this.liveBlock(targets) : null;
     this.touched = [];
+    this.solvedTargets = targets;
     const ks = this.material.specular;
     const solution = new Float64Array(3 * n);
-    const targets = this.cellTargets();
     let reference = -1;
     for (let c = 0; c < 3; c++) {
       if (!(ks[c] > 0)) continue;
@@ -842,12 +849,7 @@ export class SpecularDesign {
       }
     }
 
-    if (correct) {
-      corrected.forEach((cell, k) => {
-        const after = this.gramRow(A, n, this.position, cell, gramKeys.keys);
-        this.gram.rowUpdate(gramKeys.indices, before[k], after);
-      });
-    }
+    if (correct) this.gram.rowsUpdate(gramKeys.indices, before, corrected.map((cell) => this.gramRow(A, n, this.position, cell, gramKeys.keys)));
     for (const cell of columns) this.gram.invalidate(cell);
     for (const cell of removed) this.gram.release(cell);
   }
@@ -910,34 +912,35 @@ export class SpecularDesign {
 
   /**
    * The lights (canonical positions) a live update re-solves: those within LIVE_RADIUS half-maximum
-   * angles of a row or light that changed since the last solve — block coordinate descent, each
-   * update exact for its block given the other lights, the stroke's end settling the whole; null
-   * (all of them) when nothing moved (a recolour changes every target) or, in a small design, the
-   * block is most of it; in a large one then the half nearest what changed.
+   * angles of a row or light that changed since the last solve, nearest first, up to LIVE_LIT lit
+   * ones — block coordinate descent, each update exact for its block given the other lights, the
+   * stroke's end settling the whole. A warm block's cost is the cube of its lit lights (its
+   * passive factor), so a broad lobe, near which most of the design lies, re-solves the part of
+   * it nearest the change, which moves most. Empty when nothing changed (a path point inside
+   * what the stroke already painted); null (all of them) when only targets changed (a recolour
+   * changes every one) or when the block would be most of a small design.
    */
-  private liveBlock(): Int32Array | null {
+  private liveBlock(targets: Float64Array): Int32Array | null {
     const n = this.order.length;
     const touched = this.touched;
-    if (touched.length === 0) return null;
-    const cos = this.liveCos, l = this.lightDirection, order = this.order;
+    if (touched.length === 0) return sameValues(targets, this.solvedTargets) ? new Int32Array(0) : null;
+    const cos = this.liveCos, l = this.lightDirection, order = this.order, weights = this.weights;
     const chosen: number[] = [];
+    const nearest = new Float64Array(n);
     for (let p = 0; p < n; p++) {
       const c = 3 * order[p];
-      for (let k = 0; k < touched.length; k += 3) {
-        if (l[c] * touched[k] + l[c + 1] * touched[k + 1] + l[c + 2] * touched[k + 2] > cos) { chosen.push(p); break; }
-      }
+      let best = -2;
+      for (let k = 0; k < touched.length; k += 3) best = Math.max(best, l[c] * touched[k] + l[c + 1] * touched[k + 1] + l[c + 2] * touched[k + 2]);
+      if (best > cos) { chosen.push(p); nearest[p] = best; }
     }
-    if (chosen.length <= n / 2) return Int32Array.from(chosen);
-    if (n < SMALL_DESIGN) return null;
-    // Most of the lights are near what changed (a broad lobe): the half nearest it, as the block's
-    // cost grows with the cube of its lit lights and the far ones move least.
-    const nearest = new Float64Array(n).fill(-2);
-    for (const p of chosen) {
-      const c = 3 * order[p];
-      for (let k = 0; k < touched.length; k += 3) nearest[p] = Math.max(nearest[p], l[c] * touched[k] + l[c + 1] * touched[k + 1] + l[c + 2] * touched[k + 2]);
-    }
+    if (n < SMALL_DESIGN && chosen.length > n / 2) return null;
     chosen.sort((a, b) => nearest[b] - nearest[a] || a - b);
-    return Int32Array.from(chosen.slice(0, Math.floor(n / 2))).sort();
+    let lit = 0, count = 0;
+    while (count < chosen.length && lit < LIVE_LIT) {
+      const c = 3 * order[chosen[count++]];
+      if (weights[c] > 0 || weights[c + 1] > 0 || weights[c + 2] > 0) lit++;
+    }
+    return Int32Array.from(chosen.slice(0, count)).sort();
   }
 
   /**
@@ -951,6 +954,7 @@ export class SpecularDesign {
     const start = this.bucketStart, columnBlocks = this.columnBlocks;
     const vars = block ?? Int32Array.from({ length: n }, (_, p) => p);
     const m = vars.length;
+    if (m === 0) return Float64Array.from({ length: n }, (_, p) => this.weights[3 * order[p] + channel]);
     // Each column's nonzero row blocks, runs of adjacent blocks merged: [first, end) row ranges
     // (the same rows in the same order as the block lists, in fewer and longer loops).
     const ranges = new Array<Int32Array>(n);
@@ -1081,6 +1085,12 @@ export class SpecularDesign {
     return unit !== undefined ? unit : this.cellOfTexel.get(6 * this.cells * this.cells + coarseCellOf(this.cells, fine))!;
   }
 
+}
+
+function sameValues(a: Float64Array, b: Float64Array): boolean {
+  if (a.length !== b.length) return false;
+  for (let k = 0; k < a.length; k++) if (a[k] !== b[k]) return false;
+  return true;
 }
 
 /** λ ≥ 0 with targets[·, c] = λ · targets[·, ref] to 1e-12, or −1 if the channels differ. */

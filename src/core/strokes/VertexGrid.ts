@@ -138,9 +138,14 @@ export class VertexGridLevels {
     this.levels.push(new VertexGrid(mesh));
   }
 
+  /**
+   * The grid whose cells are at least half the radius: a segment's query box is then about five
+   * cells a side, over an area about twice the brush's (cells of a whole radius or more visit
+   * four to eleven times the vertices they keep).
+   */
   forRadius(radius: number): VertexGrid {
     const base = this.levels[0].cellSize;
-    const level = Math.max(0, Math.ceil(Math.log2(Math.max(radius, 1e-30) / base)));
+    const level = Math.max(0, Math.ceil(Math.log2(Math.max(radius / 2, 1e-30) / base)));
     while (this.levels.length <= level) this.levels.push(new VertexGrid(this.mesh, base * 2 ** this.levels.length));
     return this.levels[level];
   }
