@@ -103,6 +103,20 @@ export class DiffuseDesign {
     this.setStrokes(this.strokes); // targets are radiance / albedo
   }
 
+  /**
+   * The normal equations of the painted rows at the bands `settings` allows (targets: radiance /
+   * albedo), for a solve that adds rows of its own (coupledSolve.ts). Do not modify.
+   */
+  normalEquations(settings: SolverSettings): NormalEquations {
+    const bands = Math.min(settings.bands, this.transferBands);
+    if (bands !== this.bands) this.resize(bands);
+    return this.equations;
+  }
+
+  get surfaceAlbedo(): Vec3 {
+    return [...this.albedo];
+  }
+
   /** The lighting that best makes the painted colours, shown with the session rotation applied. */
   solve(settings: SolverSettings, rotation: Quaternion): DesignLighting {
     const bands = Math.min(settings.bands, this.transferBands);

@@ -56,6 +56,7 @@ import { isIdentityQuaternion } from './rotateDirection.ts';
 import { nnlsSystem } from './nnls.ts';
 import { CELL_FRACTION, cellFaceSize, cellLightDirection, cellNeighbours, cellOfDirection, coarseCellOf, fineCellsOf } from './mirrorCells.ts';
 import { GramCache } from './GramCache.ts';
+import { evalSH } from '../sh/basis.ts';
 import { fitOfShading, shadeDirections } from './specularFit.ts';
 
 export interface SpecularDesignOptions {
@@ -64,6 +65,40 @@ export interface SpecularDesignOptions {
 }
 
 export { DEFAULT_SPECULAR_FACE_SIZE };
+
+/**
+ * The units (rows) of the lights' problem as a coupled solve (coupledSolve.ts) sees them, in the
+ * design's canonical order: unit p's g²-weighted mirror centroid ρ̄_p and √W_p.
+ */
+export interface SpecularCells {
+  count: number;
+  /** ρ̄_p, 3 per unit, design frame. */
+  directions: Float64Array;
+  /** √W_p. */
+  roots: Float64Array;
+}
+
+/** What the rest of the environment adds to the lights' problem (coupledSolve.ts), per unit and light. */
+export interface SpecularCoupling {
+  /**
+   * P_rest(ρ̄_p) per unit, RGB: the lobe's view of the rest of the light (∫ K(ρ̄_p · ω) L_rest(ω) dω),
+   * which the lights' highlight need not supply, so it comes off the unit's target.
+   */
+  given: Float64Array;
+  /** The same at any design-frame directions (3 per point), for the fit at every painted vertex. */
+  givenAt(directions: Float64Array, count: number, out: Float64Array): void;
+  /**
+   * Per channel (null: nothing): Q, units × `rank` row-major, and f, one per light: the objective
+   * gains ‖Qᵀw‖² − 2 f·w (the diffuse rows the lights also light), in the units' scale.
+   */
+  gram: ({ Q: Float64Array; rank: number; f: Float64Array } | null)[];
+}
+
+/** After a solve: each unit's target b_p = Σ g_i t_i / √W_p and the lights' part of it, (A w)_p, RGB. */
+export interface SpecularCellSystem extends SpecularCells {
+  targets: Float64Array;
+  lit: Float64Array;
+}
 
 /** Variables entering per gradient evaluation: a sixteenth of the lights (at least one). */
 const BATCH_FRACTION = 1 / 16;
@@ -174,6 +209,8 @@ export class SpecularDesign {
   private touched: number[] = [];
   /** The right-hand sides of the last solve (cellTargets), to tell a live update that changed nothing. */
   private solvedTargets: Float64Array = new Float64Array(0);
+  /** The last solve's coupling (its lights' share of each unit's highlight excludes `given`). */
+  private coupling: SpecularCoupling | null = null;
   private liveCos = 1;
 
   constructor(readonly mesh: TriangleMesh, material: SpecularMaterial, options: SpecularDesignOptions = {}) {
@@ -271,28 +308,42 @@ export class SpecularDesign {
    * must match the command line light for light — the fits agree to the NNLS's stopping
    * tolerance either way). `live`: a painting update (see the header), fit estimated.
    */
-  solve(rotation: Quaternion, options: { warmStart?: boolean; live?: boolean } = {}): SpecularLighting {
+  solve(rotation: Quaternion, options: { warmStart?: boolean; live?: boolean; couple?: (cells: SpecularCells) => SpecularCoupling } = {}): SpecularLighting {
     const live = options.live === true;
     const warm = live || (options.warmStart ?? true);
     this.refresh(!warm);
     const n = this.order.length;
     const targets = this.cellTargets();
     // A live update re-solves only the lights near what changed (the others held), see liveBlock.
+    // (A coupled solve's offsets move every target a little whenever the rest of the light moves;
+    // they wait for the stroke's end, as the lights far from the change do.)
     const block = live ? this.liveBlock(targets) : null;
     this.touched = [];
     this.solvedTargets = targets;
+    const coupling = options.couple?.(this.units());
+    this.coupling = coupling ?? null;
+    let offsetTargets = targets;
+    if (coupling) {
+      offsetTargets = targets.slice();
+      for (let p = 0; p < n; p++) {
+        const root = Math.sqrt(this.cellWeight[this.order[p]]);
+        for (let c = 0; c < 3; c++) offsetTargets[3 * p + c] -= root * coupling.given[3 * p + c];
+      }
+    }
     const ks = this.material.specular;
     const solution = new Float64Array(3 * n);
     let reference = -1;
     for (let c = 0; c < 3; c++) {
       if (!(ks[c] > 0)) continue;
-      const scale = reference >= 0 ? proportion(targets, reference, c, n) : -1;
+      const scale = reference >= 0 && !coupling ? proportion(targets, reference, c, n) : -1;
       if (scale >= 0) {
         // Proportional targets (a grey or single-colour design) have proportional solutions.
         for (let p = 0; p < n; p++) solution[3 * p + c] = scale * solution[3 * p + reference];
         continue;
       }
-      const x = this.solveChannel(targets, c, warm, block, live ? LIVE_PASSES : undefined);
+      const x = block?.length === 0
+        ? Float64Array.from({ length: n }, (_, p) => this.weights[3 * this.order[p] + c])
+        : this.solveChannel(offsetTargets, c, warm, block, live ? LIVE_PASSES : undefined, coupling?.gram[c] ?? null);
       for (let p = 0; p < n; p++) solution[3 * p + c] = x[p];
       if (reference < 0) reference = c;
     }
@@ -336,6 +387,58 @@ export class SpecularDesign {
       lightCount,
       fit: this.fitOf(power, powers, live),
     };
+  }
+
+  /** The units in canonical order (valid until the strokes or the lobe change). */
+  units(): SpecularCells {
+    const n = this.order.length;
+    const directions = new Float64Array(3 * n), roots = new Float64Array(n);
+    for (let p = 0; p < n; p++) {
+      const cell = this.order[p];
+      directions.set(this.rowDirection.subarray(3 * cell, 3 * cell + 3), 3 * p);
+      roots[p] = Math.sqrt(this.cellWeight[cell]);
+    }
+    return { count: n, directions, roots };
+  }
+
+  /** After a solve: the units, their targets and what the lights give them (coupledSolve.ts). */
+  cellSystem(): SpecularCellSystem {
+    const n = this.order.length, A = this.A;
+    const lit = new Float64Array(3 * n);
+    for (let p = 0; p < n; p++) {
+      const cell = this.order[p];
+      for (let c = 0; c < 3; c++) {
+        const wp = this.weights[3 * cell + c];
+        if (wp === 0) continue;
+        for (let q = 0; q < n; q++) lit[3 * q + c] += A[p * n + q] * wp;
+      }
+    }
+    return { ...this.units(), targets: this.solvedTargets, lit };
+  }
+
+  /**
+   * Each light's SH projection per unit intensity, n × bands² row-major in canonical order: its
+   * power at its source texels' centres (as the highlight sees it), Σ_u p_du Y(d_u), design frame.
+   */
+  lightProjections(bands: number): Float64Array {
+    const n = this.order.length, k = bands * bands;
+    const out = new Float64Array(n * k), y = new Float64Array(k), d = this.levelDirections;
+    for (let p = 0; p < n; p++) {
+      const { texels, fractions } = this.sourceFootprints[this.order[p]]!;
+      for (let q = 0; q < texels.length; q++) {
+        const t = 3 * texels[q];
+        evalSH(bands, d[t], d[t + 1], d[t + 2], y);
+        for (let i = 0; i < k; i++) out[p * k + i] += fractions[q] * y[i];
+      }
+    }
+    return out;
+  }
+
+  /** Each light's intensity (RGB) in canonical order, as last solved. */
+  intensities(): Float64Array {
+    const n = this.order.length, out = new Float64Array(3 * n);
+    for (let p = 0; p < n; p++) out.set(this.weights.subarray(3 * this.order[p], 3 * this.order[p] + 3), 3 * p);
+    return out;
   }
 
   // ---- internals ---------------------------------------------------------------------------
@@ -949,12 +1052,12 @@ export class SpecularDesign {
    * gradient evaluations (the iterate is feasible and optimal on its passive set, and the next
    * update goes on from it).
    */
-  private solveChannel(targets: Float64Array, channel: number, warm: boolean, block: Int32Array | null, passes: number | undefined): Float64Array {
+  private solveChannel(targets: Float64Array, channel: number, warm: boolean, block: Int32Array | null, passes: number | undefined,
+    extra: { Q: Float64Array; rank: number; f: Float64Array } | null): Float64Array {
     const n = this.order.length, A = this.A, order = this.order, gram = this.gram;
     const start = this.bucketStart, columnBlocks = this.columnBlocks;
     const vars = block ?? Int32Array.from({ length: n }, (_, p) => p);
     const m = vars.length;
-    if (m === 0) return Float64Array.from({ length: n }, (_, p) => this.weights[3 * order[p] + channel]);
     // Each column's nonzero row blocks, runs of adjacent blocks merged: [first, end) row ranges
     // (the same rows in the same order as the block lists, in fewer and longer loops).
     const ranges = new Array<Int32Array>(n);
@@ -978,6 +1081,29 @@ export class SpecularDesign {
     }
     const f = new Float64Array(m);
     for (let i = 0; i < m; i++) f[i] = rangeDot(A, vars[i] * n, b, ranges[vars[i]]);
+    // The coupling's low-rank term ‖Qᵀw‖² − 2 f·w: its f, less what the held lights give (Qᵀ w_held).
+    const rank = extra ? extra.rank : 0, Q = extra ? extra.Q : null;
+    const held = new Float64Array(rank), lit = new Float64Array(rank), fExtra = new Float64Array(Q ? m : 0);
+    if (extra && Q) {
+      const inBlock = new Uint8Array(n);
+      for (const p of vars) inBlock[p] = 1;
+      for (let p = 0; p < n; p++) {
+        if (inBlock[p] || previous[p] === 0) continue;
+        for (let k = 0; k < rank; k++) held[k] += Q[p * rank + k] * previous[p];
+      }
+      for (let i = 0; i < m; i++) {
+        const p = vars[i];
+        let s = extra.f[p];
+        for (let k = 0; k < rank; k++) s -= Q[p * rank + k] * held[k];
+        fExtra[i] = s;
+        f[i] += s;
+      }
+    }
+    const lowRank = (pi: number, pj: number): number => {
+      let s = 0;
+      for (let k = 0; k < rank; k++) s += Q![pi * rank + k] * Q![pj * rank + k];
+      return s;
+    };
     const initial = new Float64Array(m);
     for (let i = 0; i < m; i++) initial[i] = previous[vars[i]];
     // Keep the Gram cache to the lights that start passive and a margin for those that enter.
@@ -995,7 +1121,7 @@ export class SpecularDesign {
         const pi = vars[i], pj = vars[j];
         const ci = order[pi], cj = order[pj];
         const cached = gram.get(ci, cj);
-        if (cached !== undefined) return cached;
+        if (cached !== undefined) return Q ? cached + lowRank(pi, pj) : cached;
         // Only rows where both columns have entries (K is 0 behind each light): the overlaps of
         // their row ranges, which are whole blocks, so these are the blocks both list.
         let sum = 0;
@@ -1007,7 +1133,7 @@ export class SpecularDesign {
           if (ri[u + 1] < rj[v + 1]) u += 2; else v += 2;
         }
         gram.set(ci, cj, sum);
-        return sum;
+        return Q ? sum + lowRank(pi, pj) : sum;
       },
       gradient(x, w) {
         residual.set(b);
@@ -1021,6 +1147,19 @@ export class SpecularDesign {
           }
         }
         for (let i = 0; i < m; i++) w[i] = rangeDot(A, vars[i] * n, residual, ranges[vars[i]]);
+        if (Q) {
+          lit.fill(0);
+          for (let i = 0; i < m; i++) {
+            const xi = x[i];
+            if (xi === 0) continue;
+            for (let k = 0; k < rank; k++) lit[k] += Q[vars[i] * rank + k] * xi;
+          }
+          for (let i = 0; i < m; i++) {
+            let s = fExtra[i];
+            for (let k = 0; k < rank; k++) s -= Q[vars[i] * rank + k] * lit[k];
+            w[i] += s;
+          }
+        }
       },
       conflicts(i, j) {
         const a = 3 * order[vars[i]], c = 3 * order[vars[j]];
@@ -1063,6 +1202,7 @@ export class SpecularDesign {
       const centroids = new Float64Array(3 * n), atCells = new Float64Array(3 * n);
       for (let p = 0; p < n; p++) centroids.set(this.rowDirection.subarray(3 * this.order[p], 3 * this.order[p] + 3), 3 * p);
       shadeDirections(centroids, n, sources, this.kernel, atCells);
+      if (this.coupling) for (let k = 0; k < 3 * n; k++) atCells[k] += this.coupling.given[k];
       for (let i = 0; i < count; i++) {
         const unit = this.unitOfSlot(slots[i]);
         const p = 3 * this.position[unit];
@@ -1070,6 +1210,11 @@ export class SpecularDesign {
       }
     } else {
       shadeDirections(rho, count, sources, this.kernel, shaded);
+      if (this.coupling) {
+        const given = new Float64Array(3 * count);
+        this.coupling.givenAt(rho, count, given);
+        for (let k = 0; k < 3 * count; k++) shaded[k] += given[k];
+      }
     }
     let unseen = 0;
     for (let v = 0; v < this.unseen.length; v++) unseen += this.unseen[v];

@@ -1,0 +1,275 @@
+// The coupled solve: one environment L = L_SH + L_lights that both brushes' paint asks of, as a
+// path tracer renders it — the paper's two solves (§4.1 diffuse SH, §4.2 specular lights) made
+// one problem. Per channel, in radiance units (α the albedo, κ = k_s):
+//   E(c, w) = Σ_diffuse α² (T_j · (c + P w) − t_j)²  +  Σ_units κ² (A_p w + √W_p Ĝ_p · c − b_p)²
+// with c the SH coefficients (L_SH ≥ 0 on the constraint directions) and w ≥ 0 the lights'
+// intensities. T_j is a diffuse-painted vertex's shadowed transfer row and t_j its colour / α
+// (DiffuseDesign's normal equations); P w is the lights' SH projection (SpecularDesign
+// lightProjections: the diffuse light the lights give goes through the same transfer); A_p w is a
+// unit's highlight from the lights and Ĝ_p · c the lobe's view of L_SH at its mirror centroid
+// (lobeBandFactors.ts, Funk–Hecke), b_p its painted highlight / κ (SpecularDesign.ts's units).
+// L = L_SH + L_lights is then ≥ 0 everywhere.
+//
+// Solved by block coordinate descent: the SH step minimises E over c with w held (the dual
+// active-set QP of LightingSolver, on the diffuse normal equations plus the units' rows), the
+// light step over w with c held (SpecularDesign's NNLS, given the lobe's view of L_SH to take off
+// its targets and the diffuse rows as a low-rank term of its normal matrix). Each step is exact
+// for its block and warm-started, so E falls monotonically; E is a convex quadratic and each block
+// problem is convex with its own constraints, so the iterates approach the joint minimum (Tseng,
+// "Convergence of a block coordinate descent method", JOTA 2001), checked against the joint QP
+// solved directly in test/coupled-solve.test.ts. A live update runs one round (SH step, then the
+// lights' live step); a full solve runs rounds until E falls by less than TOLERANCE of itself.
+//
+// With no diffuse paint the SH part is the default light, held (as the uncoupled solve shows it):
+// the lights then make the highlights over it.
+
+import type { Quaternion, SolverSettings } from '../formats/Session.ts';
+import type { DesignLighting } from './DesignLighting.ts';
+import type { DiffuseDesign } from './DiffuseDesign.ts';
+import { defaultLighting } from './shading.ts';
+import { isIdentityRotation, rotateLighting } from './lightingRotation.ts';
+import type { SpecularDesign, SpecularCells, SpecularCoupling } from '../specular/SpecularDesign.ts';
+import type { SpecularLighting } from '../specular/SpecularLighting.ts';
+import { lobeKernel } from '../specular/specularLobe.ts';
+import { lobeBandFactors, lobeViewOfSH } from '../specular/lobeBandFactors.ts';
+import { LightingSolver } from '../solve/LightingSolver.ts';
+import { NormalEquations } from '../solve/NormalEquations.ts';
+import { adaptiveBands, numericalRank } from '../solve/adaptiveBands.ts';
+import { choleskyFactor } from '../solve/cholesky.ts';
+import { evalSH } from '../sh/basis.ts';
+import type { SpecularMaterial } from '../specular/SpecularMaterial.ts';
+
+/** A full solve stops when a round lowers E by less than this fraction of E (or of E's scale). */
+const TOLERANCE = 1e-6;
+/** Rounds a full solve may take. */
+const MAX_ROUNDS = 200;
+
+export interface CoupledLighting {
+  /** The SH part of L (design frame, or rotated when asked), at the bands the solve used. */
+  sh: DesignLighting;
+  /** All of L's diffuse light: the SH part plus the lights' SH projection, at the equations' bands. */
+  diffuse: DesignLighting;
+  /** The lights (their fit includes the lobe's view of the SH part). */
+  specular: SpecularLighting;
+  rounds: number;
+  converged: boolean;
+  /** E at the answer, all channels (radiance²). */
+  objective: number;
+}
+
+export interface CoupledSolveOptions {
+  /** A painting update: one round, the lights' live step (SpecularDesign.solve `live`). */
+  live?: boolean;
+  /** Start from the previous answer (default true); false solves from nothing. */
+  warmStart?: boolean;
+  maxRounds?: number;
+}
+
+export class CoupledSolver {
+  private readonly shSolvers = [new LightingSolver(), new LightingSolver(), new LightingSolver()];
+  /** The last SH part, design frame, coefficient-major RGB at `n` coefficients. */
+  private sh: Float64Array | null = null;
+
+  /** Solves L for the two designs' paint; `rotation` is the session rotation the answer is shown with. */
+  solve(diffuse: DiffuseDesign, specular: SpecularDesign, material: SpecularMaterial, settings: SolverSettings, rotation: Quaternion, options: CoupledSolveOptions = {}): CoupledLighting {
+    const live = options.live === true;
+    const warm = live || (options.warmStart ?? true);
+    const ne = diffuse.normalEquations(settings);
+    const n = ne.n, bands = Math.round(Math.sqrt(n));
+    const albedo = diffuse.surfaceAlbedo, ks = material.specular;
+    const factors = lobeBandFactors(lobeKernel(material), bands);
+    const fixedSH = ne.rows === 0;
+    let c = warm && this.sh?.length === 3 * n ? this.sh : null;
+    if (fixedSH || !c) c = fixedSH ? padded(defaultLighting(), n) : new Float64Array(3 * n);
+    if (!warm) for (const s of this.shSolvers) s.reset();
+
+    // A factor F Fᵀ = H_d of the diffuse rows, for their low-rank term in the lights' problem.
+    const F = fixedSH ? null : gramFactor(ne.H, n);
+    // The units and lights as the design last solved them (the SH step's view of the lights); the
+    // light step refreshes them.
+    let units = specular.units();
+    let projections = specular.lightProjections(bands);
+    const couple = (cells: SpecularCells): SpecularCoupling => {
+      units = cells;
+      projections = specular.lightProjections(bands);
+      return this.coupling(cells, projections, c!, factors, bands, ne, F, albedo, ks);
+    };
+
+    // Rounds of an SH step then a light step. From nothing (warmStart false) the first round is the
+    // light step alone, with no SH light, so a cold solve depends on nothing solved before it.
+    let lighting: SpecularLighting | null = null;
+    let objective = Infinity, first = Infinity, rounds = 0, converged = false;
+    const maxRounds = live ? 1 : (options.maxRounds ?? MAX_ROUNDS);
+    while (rounds < maxRounds) {
+      if (!fixedSH && (warm || rounds > 0)) c = this.shStep(ne, specular, projections, units, factors, bands, albedo, ks, settings);
+      lighting = specular.solve(rotation, { live, warmStart: warm || rounds > 0, couple });
+      rounds++;
+      const next = this.objective(ne, c, specular, projections, units, factors, bands, albedo, ks);
+      const drop = objective - next;
+      objective = next;
+      if (rounds === 1) first = next;
+      // Converged: a round gains less than TOLERANCE of E, or E is at rounding level of where it began.
+      if (fixedSH || drop <= TOLERANCE * next || next <= 1e-14 * first) { converged = true; break; }
+    }
+    this.sh = c;
+
+    const shPart: DesignLighting = fixedSH ? defaultLighting() : { bands, coefficients: c.slice() };
+    const total = c.slice();
+    const w = specular.intensities();
+    for (let p = 0; p < projections.length / n; p++) {
+      for (let i = 0; i < n; i++) for (let ch = 0; ch < 3; ch++) total[3 * i + ch] += projections[p * n + i] * w[3 * p + ch];
+    }
+    const turn = (l: DesignLighting) => (isIdentityRotation(rotation) ? l : rotateLighting(l, rotation));
+    return { sh: turn(shPart), diffuse: turn({ bands, coefficients: total }), specular: lighting!, rounds, converged, objective };
+  }
+
+  /** Forget the warm start (the next solve starts from nothing). */
+  reset(): void {
+    this.sh = null;
+    for (const s of this.shSolvers) s.reset();
+  }
+
+  /** What the SH part c adds to the lights' problem (SpecularDesign's coupling). */
+  private coupling(cells: SpecularCells, projections: Float64Array, c: Float64Array, factors: Float64Array, bands: number,
+    ne: NormalEquations, F: Float64Array | null, albedo: readonly number[], ks: readonly number[]): SpecularCoupling {
+    const n = ne.n, count = cells.count;
+    const given = new Float64Array(3 * count);
+    lobeViewOfSH(factors, c, bands, cells.directions, count, given);
+    const gram: SpecularCoupling['gram'] = [null, null, null];
+    if (F) {
+      for (let ch = 0; ch < 3; ch++) {
+        if (!(ks[ch] > 0) || !(albedo[ch] > 0)) continue;
+        const s = albedo[ch] / ks[ch];
+        // Q = s P F (units × n); f = s² Pᵀ (rhs_d − H_d c).
+        const Q = new Float64Array(count * n), f = new Float64Array(count);
+        const residual = new Float64Array(n);
+        for (let i = 0; i < n; i++) {
+          let v = ne.rhs[ch * n + i];
+          for (let j = 0; j < n; j++) v -= ne.H[i * n + j] * c[3 * j + ch];
+          residual[i] = v;
+        }
+        for (let p = 0; p < count; p++) {
+          let fp = 0;
+          for (let i = 0; i < n; i++) fp += projections[p * n + i] * residual[i];
+          f[p] = s * s * fp;
+          for (let k = 0; k < n; k++) {
+            let q = 0;
+            for (let i = k; i < n; i++) q += projections[p * n + i] * F[i * n + k];
+            Q[p * n + k] = s * q;
+          }
+        }
+        gram[ch] = { Q, rank: n, f };
+      }
+    }
+    return {
+      given,
+      givenAt: (directions, points, out) => lobeViewOfSH(factors, c, bands, directions, points, out),
+      gram,
+    };
+  }
+
+  /** The SH part minimising E with the lights held: per channel, the diffuse rows plus the units' rows. */
+  private shStep(ne: NormalEquations, specular: SpecularDesign, projections: Float64Array, units: SpecularCells, factors: Float64Array,
+    bands: number, albedo: readonly number[], ks: readonly number[], settings: SolverSettings): Float64Array {
+    const n = ne.n, count = units.count;
+    const system = specular.cellSystem();
+    const w = specular.intensities();
+    // Each unit's row √W_p Ĝ_p, Ĝ_p,i = K̂_l(i) Y_i(ρ̄_p).
+    const rows = new Float64Array(count * n), y = new Float64Array(n);
+    for (let p = 0; p < count; p++) {
+      evalSH(bands, units.directions[3 * p], units.directions[3 * p + 1], units.directions[3 * p + 2], y);
+      for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) rows[p * n + i] = units.roots[p] * factors[l] * y[i];
+    }
+    // The band count: as the uncoupled solve adapts it, on all the rows the SH part answers to.
+    const combined = ne.H.slice();
+    addOuterProducts(combined, rows, count, n, 1);
+    const used = settings.adaptive ? adaptiveBands(numericalRank(combined, n), bands) : bands;
+    const c = new Float64Array(3 * n);
+    for (let ch = 0; ch < 3; ch++) {
+      const a2 = albedo[ch] * albedo[ch], k2 = ks[ch] * ks[ch];
+      const channel = new NormalEquations(n);
+      for (let k = 0; k < n * n; k++) channel.H[k] = a2 * ne.H[k];
+      addOuterProducts(channel.H, rows, count, n, k2);
+      // Diffuse: α² (rhs_d − H_d P w); units: κ² Σ_p row_p (b_p − (A w)_p).
+      const lightsSH = new Float64Array(n);
+      for (let p = 0; p < count; p++) for (let i = 0; i < n; i++) lightsSH[i] += projections[p * n + i] * w[3 * p + ch];
+      for (let i = 0; i < n; i++) {
+        let v = ne.rhs[ch * n + i];
+        for (let j = 0; j < n; j++) v -= ne.H[i * n + j] * lightsSH[j];
+        let u = 0;
+        for (let p = 0; p < count; p++) u += rows[p * n + i] * (system.targets[3 * p + ch] - system.lit[3 * p + ch]);
+        channel.rhs[ch * n + i] = a2 * v + k2 * u;
+      }
+      channel.rows = ne.rows + count;
+      const result = this.shSolvers[ch].solve(channel, { maxBands: used, nonNegative: settings.nonNegative, adaptive: false });
+      for (let i = 0; i < used * used; i++) c[3 * i + ch] = result.coefficients[3 * i + ch];
+    }
+    return c;
+  }
+
+  /** E(c, w) for the lights as last solved, all channels. */
+  private objective(ne: NormalEquations, c: Float64Array, specular: SpecularDesign, projections: Float64Array, units: SpecularCells,
+    factors: Float64Array, bands: number, albedo: readonly number[], ks: readonly number[]): number {
+    const n = ne.n, count = units.count;
+    const system = specular.cellSystem(), w = specular.intensities();
+    const given = new Float64Array(3 * count);
+    lobeViewOfSH(factors, c, bands, units.directions, count, given);
+    let total = 0;
+    for (let ch = 0; ch < 3; ch++) {
+      if (ne.rows > 0) {
+        const x = new Float64Array(n);
+        for (let i = 0; i < n; i++) x[i] = c[3 * i + ch];
+        for (let p = 0; p < count; p++) for (let i = 0; i < n; i++) x[i] += projections[p * n + i] * w[3 * p + ch];
+        let quadratic = 0, linear = 0;
+        for (let i = 0; i < n; i++) {
+          let hx = 0;
+          for (let j = 0; j < n; j++) hx += ne.H[i * n + j] * x[j];
+          quadratic += x[i] * hx;
+          linear += x[i] * ne.rhs[ch * n + i];
+        }
+        total += albedo[ch] * albedo[ch] * Math.max(0, quadratic - 2 * linear + ne.bb[ch]);
+      }
+      if (ks[ch] > 0) {
+        for (let p = 0; p < count; p++) {
+          const r = system.lit[3 * p + ch] + units.roots[p] * given[3 * p + ch] - system.targets[3 * p + ch];
+          total += ks[ch] * ks[ch] * r * r;
+        }
+      }
+    }
+    return total;
+  }
+}
+
+/** H += scale · Σ_p r_p r_pᵀ over `count` rows of length n. */
+function addOuterProducts(H: Float64Array, rows: Float64Array, count: number, n: number, scale: number): void {
+  for (let p = 0; p < count; p++) {
+    for (let i = 0; i < n; i++) {
+      const v = scale * rows[p * n + i];
+      if (v === 0) continue;
+      for (let j = 0; j < n; j++) H[i * n + j] += v * rows[p * n + j];
+    }
+  }
+}
+
+/**
+ * Lower-triangular F with F Fᵀ = H (Cholesky), H symmetric positive semi-definite: with few
+ * painted vertices H is singular, so a ridge of 1e-12 of its mean diagonal is added (a change
+ * far below the solve's own ridge, LightingSolver RIDGE).
+ */
+function gramFactor(H: Float64Array, n: number): Float64Array {
+  let trace = 0;
+  for (let i = 0; i < n; i++) trace += H[i * n + i];
+  const F = new Float64Array(n * n), shifted = H.slice();
+  for (let ridge = 1e-12; ridge < 1; ridge *= 100) {
+    for (let i = 0; i < n; i++) shifted[i * n + i] = H[i * n + i] + ridge * (trace / n);
+    if (choleskyFactor(shifted, n, F)) return F;
+  }
+  throw new Error('coupled solve: the diffuse normal matrix has no factor');
+}
+
+/** A lighting's coefficients, coefficient-major RGB, padded with zeros to n coefficients. */
+function padded(lighting: DesignLighting, n: number): Float64Array {
+  const out = new Float64Array(3 * n);
+  out.set(lighting.coefficients.subarray(0, Math.min(lighting.coefficients.length, 3 * n)));
+  return out;
+}
