@@ -1,7 +1,8 @@
-// The command line with specular strokes, run as users run it: specular.hdr is the solved
-// specular cube as a lat-long image (rotation applied), environment.hdr is diffuse + specular,
-// `shade --eye` adds the specular highlight — from the painting eye the painted colour on top of
-// the diffuse radiance — and a bad material is exit 2 with one line.
+// The command line with specular strokes and independent solves (`solver.coupled: false`, the
+// paper's two maps), run as users run it: specular.hdr is the solved specular cube as a lat-long
+// image (rotation applied), environment.hdr is diffuse + specular, `shade --eye` adds the specular
+// highlight — from the painting eye the painted colour on top of the diffuse radiance — and a bad
+// material is exit 2 with one line. cli-coupled.test.ts has the coupled default.
 
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { spawnSync } from 'node:child_process';
@@ -63,7 +64,7 @@ describe('illumbrush solve and shade with specular strokes', () => {
       format: 'illumination-brush-session', version: 1, mesh: torusPath,
       material: { albedo: [0.6, 0.6, 0.6], specular: [0.5, 0.5, 0.5], shininess: 50, model: 'ggx', roughness: 0.4 },
       transfer: { shadows: false, samples: 16, bounces: 0 },
-      solver: { bands: 3, nonNegative: true, adaptive: false },
+      solver: { bands: 3, nonNegative: true, adaptive: false, coupled: false },
       rotation: ROTATION,
       strokes: [
         { id: 'fill', kind: 'diffuse', color: [0.4, 0.35, 0.3], vertices: [0, 1, 2, 3, 500, 501, 1200, 1201] },

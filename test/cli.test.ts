@@ -15,6 +15,8 @@ import { parseSession } from '../src/core/formats/sessionFile.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { readLightingFile, readRadianceFile, readShadingFile } from '../src/core/formats/outputFiles.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
+import { specularRadianceFromSH } from '../src/core/specular/specularShading.ts';
+import type { Vec3 } from '../src/core/formats/Session.ts';
 import { fixturePath } from './fixtures/fixturePath.ts';
 
 const repoRoot = fileURLToPath(new URL('..', import.meta.url));
@@ -118,15 +120,26 @@ describe('illumbrush solve and shade', () => {
     expect(specular.data.every((x) => x === 0)).toBe(true);
   });
 
-  it('shade writes the shading file: the eye and each vertex\'s radiance (diffuse only here)', () => {
+  it('shade writes the shading file: the eye and each vertex\'s radiance, diffuse plus the lobe\'s view of the SH light', () => {
     const shadePath = join(dir, 'shade', 'view.json');
-    const r = run(['shade', sessionPath, '--eye', '-1.5,2,4', '--out', shadePath]);
+    const eye: Vec3 = [-1.5, 2, 4];
+    const r = run(['shade', sessionPath, '--eye', eye.join(','), '--out', shadePath]);
     expect(r.status, r.stderr).toBe(0);
     const shading = readShadingFile(readFileSync(shadePath, 'utf8'));
-    expect(shading.eye).toEqual([-1.5, 2, 4]);
+    expect(shading.eye).toEqual(eye);
     expect(shading.vertexCount).toBe(2304);
     const radiance = readRadianceFile(readFileSync(join(out, 'radiance.json'), 'utf8'));
-    expect(Array.from(shading.radiance)).toEqual(Array.from(radiance.radiance));
+    // No specular strokes: no lights, so the environment is its SH part (lighting.json) and the
+    // highlight is the default Phong 20 lobe's view of it (a coupled solve, the default).
+    const lighting = readLightingFile(readFileSync(join(out, 'lighting.json'), 'utf8'));
+    const mesh = parseOBJ(readFileSync(torusPath, 'utf8'));
+    const glossy = specularRadianceFromSH(mesh, lighting, { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] }, eye);
+    let brightest = 0;
+    for (let k = 0; k < glossy.length; k++) {
+      expect(Math.abs(shading.radiance[k] - radiance.radiance[k] - glossy[k])).toBeLessThanOrEqual(1e-5 * (1 + glossy[k]));
+      brightest = Math.max(brightest, glossy[k]);
+    }
+    expect(brightest).toBeGreaterThan(0.05);
   });
 
   it('--help prints the usage on stdout and exits 0', () => {

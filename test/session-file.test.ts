@@ -45,7 +45,7 @@ describe('parseSession', () => {
     expect(s.mesh).toBe('bunny.obj');
     expect(s.material).toEqual({ albedo: [0.8, 0.8, 0.8], specular: [0.5, 0.5, 0.5], shininess: 20 });
     expect(s.transfer).toEqual({ shadows: true, samples: 1024, bounces: 0 });
-    expect(s.solver).toEqual({ bands: 3, nonNegative: true, adaptive: true });
+    expect(s.solver).toEqual({ bands: 3, nonNegative: true, adaptive: true, coupled: true });
     expect(s.rotation).toEqual([0, 0, 0, 1]);
     expect(s.strokes.map((k) => k.id)).toEqual(['a', 'b', 'c']);
     expect(s.strokes[0]).toStrictEqual({ id: 'a', kind: 'diffuse', color: [1, 0.6, 0.2], vertices: [12, 13, 40] });
@@ -106,6 +106,15 @@ describe('unknown fields', () => {
 });
 
 describe('serializeSession', () => {
+  it('solver.coupled: on when absent (and then not written), false kept and written back', () => {
+    expect(parseSession(JSON.stringify(HEAD), FILE).solver.coupled).toBe(true);
+    const off = parseSession(JSON.stringify({ ...HEAD, solver: { coupled: false } }), FILE);
+    expect(off.solver.coupled).toBe(false);
+    expect(JSON.parse(serializeSession(off)).solver.coupled).toBe(false);
+    expect(parseSession(serializeSession(off), FILE)).toStrictEqual(off);
+    expect('coupled' in JSON.parse(serializeSession(parseSession(JSON.stringify(HEAD), FILE))).solver).toBe(false);
+  });
+
   it('writes format and version first, every field, and parses back to the same session', () => {
     const s = parseSession(CONTRACT_EXAMPLE, FILE);
     const text = serializeSession(s);
@@ -187,6 +196,7 @@ describe('bad fields → SessionError naming the file and field', () => {
     ['0 bands', { ...HEAD, solver: { bands: 0 } }, 'solver.bands', /from 1 to 8/],
     ['nonNegative not boolean', { ...HEAD, solver: { nonNegative: 1 } }, 'solver.nonNegative', /true or false/],
     ['adaptive null', { ...HEAD, solver: { adaptive: null } }, 'solver.adaptive', /true or false/],
+    ['coupled a string', { ...HEAD, solver: { coupled: 'yes' } }, 'solver.coupled', /true or false/],
     ['rotation of 3', { ...HEAD, rotation: [0, 0, 1] }, 'rotation', /expected 4 numbers, got 3/],
     ['zero rotation', { ...HEAD, rotation: [0, 0, 0, 1e-9] }, 'rotation', /zero length/],
     ['rotation with a string', { ...HEAD, rotation: [0, 0, 'x', 1] }, 'rotation[2]', /finite number/],

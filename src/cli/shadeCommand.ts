@@ -1,11 +1,12 @@
 // `illumbrush shade SESSION --eye X,Y,Z --out FILE.json` (docs/contract.md): each vertex's total
 // outgoing radiance towards the eye — the diffuse radiance (view-independent) plus the specular
-// radiance reflected towards the eye from the designed cube map, as the viewport shades it
-// (src/core/specular/specularShading.ts).
+// radiance reflected towards the eye from the designed environment, as the viewport shades it
+// (src/core/specular/specularShading.ts): the lights' cube, and with a coupled solve the lobe's
+// view of the environment's SH part too.
 
 import type { Vec3 } from '../core/formats/Session.ts';
 import { shadingFile } from '../core/formats/outputFiles.ts';
-import { specularRadianceFromSources } from '../core/specular/specularShading.ts';
+import { specularRadianceFromSH, specularRadianceFromSources } from '../core/specular/specularShading.ts';
 import { loadDesignInput } from './loadInput.ts';
 import { checkSupported, runDesign } from './designPipeline.ts';
 import { jsonText, writeOutputFile } from './writeOutput.ts';
@@ -14,9 +15,10 @@ import { note } from './progress.ts';
 export async function shadeCommand(sessionPath: string, eye: Vec3, outFile: string): Promise<void> {
   const input = await loadDesignInput(sessionPath);
   checkSupported(input);
-  const { radiance: diffuse, specular } = await runDesign(input);
+  const { radiance: diffuse, specular, shPart, coupled } = await runDesign(input);
   const radiance = specularRadianceFromSources(input.mesh, specular.sources, specular.material, eye, specular.rotation);
-  for (let k = 0; k < radiance.length; k++) radiance[k] += diffuse[k];
+  const glossy = coupled ? specularRadianceFromSH(input.mesh, shPart, specular.material, eye) : null;
+  for (let k = 0; k < radiance.length; k++) radiance[k] += diffuse[k] + (glossy ? glossy[k] : 0);
   await writeOutputFile(outFile, jsonText(shadingFile(eye, radiance)));
   note(`wrote ${outFile} (${radiance.length / 3} vertices)`);
 }

@@ -1,6 +1,9 @@
 // `illumbrush solve SESSION --out DIR [--width W]` (docs/contract.md). specular.hdr is the specular
 // cube map as a lat-long image with the session rotation applied (L′(ω) = L(R⁻¹ω), the lookup
-// direction rotated); environment.hdr is the diffuse SH image plus it, pixel by pixel.
+// direction rotated); diffuse.hdr the environment's SH part; environment.hdr their sum, pixel by
+// pixel — with a coupled solve the one light that makes both brushes' paint. lighting.json is the
+// SH of the environment's whole diffuse light (the SH part plus the lights' projection, when
+// coupled), so radiance.json is the shading under it.
 
 import { join } from 'node:path';
 import { shToLatLong } from '../core/sh/latlong.ts';
@@ -16,9 +19,9 @@ export async function solveCommand(sessionPath: string, outDir: string, width: n
   const input = await loadDesignInput(sessionPath);
   checkSupported(input);
   await ensureDirectory(outDir, '--out');
-  const { lighting, radiance, specular: specularLight } = await runDesign(input);
+  const { lighting, radiance, shPart, specular: specularLight } = await runDesign(input);
   const height = width / 2;
-  const diffuse = shToLatLong(lighting.coefficients, lighting.bands, width);
+  const diffuse = shToLatLong(shPart.coefficients, shPart.bands, width);
   const specular = cubeToLatLong(specularLight.cube, width, specularLight.rotation);
   const environment = new Float32Array(diffuse.length);
   for (let k = 0; k < diffuse.length; k++) environment[k] = diffuse[k] + specular[k];

@@ -48,7 +48,17 @@ export interface SolverSettings {
   bands: number;
   nonNegative: boolean;
   adaptive: boolean;
+  /**
+   * One environment lights both brushes' paint, as a path tracer renders it (coupledSolve.ts);
+   * false: the paper's independent diffuse and specular solves (two maps). Absent: true.
+   */
+  coupled?: boolean;
   extra?: Record<string, unknown>;
+}
+
+/** Whether a session's solve is coupled (`solver.coupled`, true when absent). */
+export function isCoupled(solver: SolverSettings): boolean {
+  return solver.coupled !== false;
 }
 
 export interface Session {
@@ -71,7 +81,7 @@ export function defaultSession(mesh = 'builtin:bunny'): Session {
     mesh,
     material: { albedo: [0.8, 0.8, 0.8], specular: [0.5, 0.5, 0.5], shininess: 20 },
     transfer: { shadows: true, samples: 1024, bounces: 0 },
-    solver: { bands: 3, nonNegative: true, adaptive: true },
+    solver: { bands: 3, nonNegative: true, adaptive: true, coupled: true },
     rotation: [0, 0, 0, 1],
     strokes: [],
   };

@@ -24,7 +24,7 @@ export type SurfacePointWithExtra = SurfacePoint & { extra?: Record<string, unkn
 const TOP_KEYS = ['format', 'version', 'mesh', 'material', 'transfer', 'solver', 'rotation', 'strokes'];
 const MATERIAL_KEYS = ['albedo', 'specular', 'shininess'];
 const TRANSFER_KEYS = ['shadows', 'samples', 'bounces'];
-const SOLVER_KEYS = ['bands', 'nonNegative', 'adaptive'];
+const SOLVER_KEYS = ['bands', 'nonNegative', 'adaptive', 'coupled'];
 const STROKE_KEYS = ['id', 'kind', 'color', 'vertices', 'path', 'radius', 'eye', 'rotation'];
 const POINT_KEYS = ['face', 'bary'];
 
@@ -164,6 +164,7 @@ function parseSolver(r: FieldReader, value: unknown, defaults: SolverSettings): 
     bands: obj.bands === undefined ? defaults.bands : r.integer(obj.bands, 'solver.bands', 1, MAX_SH_BANDS),
     nonNegative: obj.nonNegative === undefined ? defaults.nonNegative : r.boolean(obj.nonNegative, 'solver.nonNegative'),
     adaptive: obj.adaptive === undefined ? defaults.adaptive : r.boolean(obj.adaptive, 'solver.adaptive'),
+    coupled: obj.coupled === undefined ? (defaults.coupled ?? true) : r.boolean(obj.coupled, 'solver.coupled'),
   };
   const extra = r.extra(obj, SOLVER_KEYS);
   if (extra) solver.extra = extra;
@@ -303,7 +304,8 @@ export function serializeSession(session: Session): string {
     mesh: session.mesh,
     material: withExtra({ albedo: m.albedo, specular: m.specular, shininess: m.shininess }, m.extra),
     transfer: withExtra({ shadows: t.shadows, samples: t.samples, bounces: t.bounces }, t.extra),
-    solver: withExtra({ bands: v.bands, nonNegative: v.nonNegative, adaptive: v.adaptive }, v.extra),
+    // `coupled` only when off: absent means on (docs/contract.md), and files stay as they were.
+    solver: withExtra({ bands: v.bands, nonNegative: v.nonNegative, adaptive: v.adaptive, ...(v.coupled === false ? { coupled: false } : {}) }, v.extra),
     rotation: session.rotation,
     strokes: session.strokes.map(strokeJson),
   }, session.extra);

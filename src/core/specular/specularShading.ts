@@ -13,6 +13,7 @@ import type { SpecularMaterial } from './SpecularMaterial.ts';
 import { lobeKernel, viewScaleFunction } from './specularLobe.ts';
 import { prefilteredRadiance, specularSources, type SpecularSources } from './specularSources.ts';
 import { IDENTITY_ROTATION, isIdentityQuaternion, rotateDirection } from './rotateDirection.ts';
+import { lobeBandFactors, lobeViewOfSH } from './lobeBandFactors.ts';
 
 /**
  * Mirror direction of the unit view vector v (surface → eye) about unit n: r = 2(n·v)n − v,
@@ -73,4 +74,26 @@ export function specularRadianceFromSources(mesh: TriangleMesh, sources: Specula
 /** V·3 specular radiance towards `eye` of the design-frame `cube` shown with `rotation`. */
 export function specularRadianceTowardEye(mesh: TriangleMesh, cube: CubeMap, material: SpecularMaterial, eye: Vec3, rotation: Quaternion = IDENTITY_ROTATION): Float32Array {
   return specularRadianceFromSources(mesh, specularSources(cube, material), material, eye, rotation);
+}
+
+/**
+ * V·3 highlight towards `eye` from an SH light (coefficient-major RGB, the frame the viewer sees):
+ * S = k_s ⊙ g(μ) ⊙ Σᵢ K̂_{l(i)} cᵢ Yᵢ(r) — the lobe's view of it by Funk–Hecke (lobeBandFactors.ts),
+ * the SH part of a coupled design's environment seen in its highlights.
+ */
+export function specularRadianceFromSH(mesh: TriangleMesh, sh: { bands: number; coefficients: ArrayLike<number> }, material: SpecularMaterial, eye: Vec3): Float32Array {
+  const count = mesh.positions.length / 3;
+  const out = new Float32Array(3 * count);
+  const factors = lobeBandFactors(lobeKernel(material), sh.bands);
+  const viewScale = viewScaleFunction(material);
+  const ks = material.specular;
+  const r = new Float64Array(3), radiance = new Float64Array(3);
+  for (let v = 0; v < count; v++) {
+    const mu = vertexMirror(mesh, v, eye, null, r);
+    if (mu === 0) continue;
+    lobeViewOfSH(factors, sh.coefficients, sh.bands, r, 1, radiance);
+    const g = viewScale(mu);
+    for (let c = 0; c < 3; c++) out[3 * v + c] = ks[c] * g * radiance[c];
+  }
+  return out;
 }
