@@ -4,6 +4,7 @@ import os from 'node:os';
 import { prtBench } from './prt.ts';
 import { solveBench } from './solve.ts';
 import { specularBench } from './specular.ts';
+import { coupledBench } from './coupled.ts';
 import { rotationBench } from './rotation.ts';
 import { dragBench } from './drag.ts';
 import { appMemoryBench } from './appMemory.ts';
@@ -18,6 +19,7 @@ const benches: [string, (log: (line: string) => void) => Promise<void>][] = [
   ['rotation', rotationBench],
   ['drag', dragBench],
   ['specular', specularBench],
+  ['coupled', coupledBench],
   ['prt', prtBench],
   ['frameTime', frameTimeBench], // Chromium, SwiftShader: CPU rendering
   ['appMemory', appMemoryBench], // builds the app and drives Chromium: a few minutes

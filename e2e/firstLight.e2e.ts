@@ -8,7 +8,7 @@ import { shToLatLong } from '../src/core/sh/latlong.ts';
 import { displayColor } from '../src/core/color/colorPick.ts';
 import { FRAMING_DIRECTION } from '../src/render/framing.ts';
 import {
-  BACKGROUND, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot,
+  BACKGROUND, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, diffusePixelsAt, screenshot,
   solveCount, statusText, viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
@@ -64,10 +64,11 @@ describe('first light', () => {
     await frames(page);
     await screenshot(page, '03-orange-shading-only');
 
-    // The painted points show the painted colour. One stroke is within reach of 3-band light, but
-    // the fit is least squares over ~150 vertices, not exact at each: 16/255 per channel at worst,
-    // 8/255 on average (measured: 2/255 and 0.6/255).
-    const painted = await pixelsAt(page, orangePath.slice(2, -2));
+    // The painted points' diffuse shading is the painted colour (the default material's sheen, the
+    // glossy reflection of that light, adds on top: drawn without it here). One stroke is within
+    // reach of 3-band light, but the fit is least squares over ~150 vertices, not exact at each:
+    // 16/255 per channel at worst, 8/255 on average (measured: 2/255 and 0.6/255).
+    const painted = await diffusePixelsAt(page, orangePath.slice(2, -2));
     const errorsOrange = painted.map((p) => channelDistance(p, orange));
     const mean = errorsOrange.reduce((a, b) => a + b, 0) / errorsOrange.length;
     console.log(`orange stroke: painted pixels within ${Math.max(...errorsOrange)}/255 of #ff8000 (mean ${mean.toFixed(1)}/255) over ${painted.length} points`);
@@ -80,10 +81,10 @@ describe('first light', () => {
     await drag(page, bluePath);
     await waitForSolves(page, beforeBlue + 1);
     await screenshot(page, '04-orange-and-blue');
-    const blue = await pixelsAt(page, bluePath.slice(3, -3));
+    const blue = await diffusePixelsAt(page, bluePath.slice(3, -3));
     const bluish = blue.filter((p) => p[2] > p[0] + 40).length;
     expect(bluish, `belly pixels ${JSON.stringify(blue)}`).toBeGreaterThanOrEqual(blue.length - 1);
-    const orangeAfterBlue = await pixelsAt(page, orangePath.slice(2, -2));
+    const orangeAfterBlue = await diffusePixelsAt(page, orangePath.slice(2, -2));
     expect(orangeAfterBlue.filter((p) => p[0] > p[2] + 60).length).toBeGreaterThanOrEqual(orangeAfterBlue.length - 1);
 
     const beforeUndo = await solveCount(page);

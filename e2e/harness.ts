@@ -73,6 +73,18 @@ export async function frames(page: Page, count = 2): Promise<void> {
 
 export type RGB = [number, number, number];
 
+/**
+ * Pixels at `points` drawn without the highlight — the diffuse shading alone, which the diffuse
+ * brush paints (the glossy reflection of the light adds on top where the material has one).
+ */
+export async function diffusePixelsAt(page: Page, points: readonly [number, number][]): Promise<RGB[]> {
+  const shading = (on: boolean) => page.evaluate((on) => (window as unknown as { __illumbrush: { specularShading(on: boolean): void } }).__illumbrush.specularShading(on), on);
+  await shading(false);
+  const pixels = await pixelsAt(page, points);
+  await shading(true);
+  return pixels;
+}
+
 /** The viewport's pixels (8-bit sRGB) at page coordinates; the canvas keeps its drawing buffer. */
 export async function pixelsAt(page: Page, points: readonly [number, number][]): Promise<RGB[]> {
   return page.locator('canvas[aria-label="Viewport"]').evaluate((c, points) => {

@@ -8,7 +8,7 @@ import type { Browser, Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 import {
-  baseUrl, channelDistance, cornerSquare, drag, frames, launch, line, modelBox, newContext, pickColor, pixelsAt,
+  baseUrl, channelDistance, cornerSquare, drag, frames, launch, line, modelBox, newContext, pickColor, diffusePixelsAt,
   screenshot, solveCount, statusText, viewportGrid, waitForComputedTransfer, waitForSolves, watchErrors, type RGB,
 } from './harness.ts';
 
@@ -60,7 +60,7 @@ async function expectOrangeOnComputedTransfer(name: string, path: [number, numbe
   await frames(page);
   await screenshot(page, `${name}-after-transfer`);
   // The same tolerance as a stroke painted on the computed transfer (firstLight.e2e.ts).
-  const painted = await pixelsAt(page, path.slice(2, -2));
+  const painted = await diffusePixelsAt(page, path.slice(2, -2)); // without the sheen on top
   const off = painted.map((p) => channelDistance(p, ORANGE));
   expect(Math.max(...off), `painted pixels ${JSON.stringify(painted)}`).toBeLessThanOrEqual(16);
   expect(off.reduce((a, b) => a + b, 0) / off.length).toBeLessThanOrEqual(8);

@@ -3,7 +3,9 @@
 // orbit and the highlight slides over the surface (view-dependent); click the stroke and the
 // camera flies back to its painting pose; shininess 10 and 50 give different highlight sizes; GGX
 // paints exactly too; the cube map shows as a vertical cross and in the corner sphere; the export
-// writes environment.hdr = diffuse + specular, and the cross and faces as HDR and EXR.
+// writes environment.hdr = diffuse + specular, and the cross and faces as HDR and EXR. All in the
+// paper's two maps ("One environment" off: the highlight's lights leave the diffuse shading as it
+// was); e2e/coupled.e2e.ts paints in the default, one environment for both brushes.
 import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
 import type { Download, Page } from 'playwright-core';
@@ -113,6 +115,9 @@ describe('specular brush', () => {
     });
     await setExposure(EXPOSURE);
     await page.getByRole('checkbox', { name: 'Show strokes' }).uncheck();
+    const twoMaps = await solveCount(page);
+    await page.getByRole('checkbox', { name: 'One environment' }).uncheck();
+    await waitForSolves(page, twoMaps + 1);
     await frames(page);
     const before = await pixelsAt(page, inner);
     unlitInner = before;

@@ -9,6 +9,9 @@ import { icosphere } from '../src/core/mesh/primitives.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
 import { prefilterCube } from '../src/core/specular/specularSources.ts';
+import { lobeBandFactors, type GlossySH } from '../src/core/specular/lobeBandFactors.ts';
+import { lobeKernel } from '../src/core/specular/specularLobe.ts';
+import { defaultLighting } from '../src/core/design/shading.ts';
 import { lobeUniforms, packSources, prefilterFragmentShader, prefilterVertexShader } from '../src/render/specularShading.glsl.ts';
 
 import { CHROMIUM, requireChromium } from './requiredTool.ts';
@@ -36,18 +39,30 @@ describe('prefilter shader on WebGL 2 (Chromium, SwiftShader)', () => {
   }, 60_000);
   afterAll(async () => { await browser?.close(); });
 
-  for (const material of [
-    { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] },
-    { model: 'ggx', roughness: 0.4, specular: [0.5, 0.5, 0.5] },
-  ] as SpecularMaterial[]) {
-    it(`${material.model}: the GPU prefilter equals prefilterCube on all six faces`, async () => {
+  // The SH part's sheen of a coupled design (SpecularLighting.glossy): the default light seen
+  // through the lobe, 3 bands.
+  const sheen = (material: SpecularMaterial): GlossySH => {
+    const { bands, coefficients } = defaultLighting(), factors = lobeBandFactors(lobeKernel(material), bands);
+    const glossy = new Float64Array(coefficients.length);
+    for (let l = 0; l < bands; l++) for (let i = l * l; i < (l + 1) * (l + 1); i++) for (let c = 0; c < 3; c++) glossy[3 * i + c] = factors[l] * coefficients[3 * i + c];
+    return { bands, coefficients: glossy };
+  };
+  for (const [material, withSheen] of [
+    [{ model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] }, false],
+    [{ model: 'ggx', roughness: 0.4, specular: [0.5, 0.5, 0.5] }, false],
+    [{ model: 'ggx', roughness: 0.4, specular: [0.5, 0.5, 0.5] }, true],
+  ] as [SpecularMaterial, boolean][]) {
+    it(`${material.model}${withSheen ? ' with an SH part\'s sheen' : ''}: the GPU prefilter equals prefilterCube on all six faces`, async () => {
       const light = lighting(material);
-      const expected = prefilterCube(light.sources, material, SIZE);
+      const glossy = withSheen ? sheen(material) : undefined;
+      const expected = prefilterCube(light.sources, material, SIZE, glossy);
+      const glossyUniform = new Float32Array(3 * 64);
+      if (glossy) glossyUniform.set(glossy.coefficients);
       const packed = packSources(light.sources);
       const u = lobeUniforms(material);
       const page = await browser.newPage();
       try {
-        const result = await page.evaluate(({ vs, fs, packed, u, size, count }) => {
+        const result = await page.evaluate(({ vs, fs, packed, u, size, count, glossy, glossyCount }) => {
           const gl = document.createElement('canvas').getContext('webgl2')!;
           if (!gl.getExtension('EXT_color_buffer_float')) return null;
           const compile = (type: number, src: string) => {
@@ -79,6 +94,8 @@ describe('prefilter shader on WebGL 2 (Chromium, SwiftShader)', () => {
           gl.uniform1f(loc('uLobeScale'), u.scale);
           gl.uniform1f(loc('uLobeHalf'), u.half);
           gl.uniform1fv(loc('uViewScale[0]'), new Float32Array(u.viewTable));
+          gl.uniform3fv(loc('uGlossy[0]'), new Float32Array(glossy));
+          gl.uniform1i(loc('uGlossyCount'), glossyCount);
           const cube = gl.createTexture();
           gl.bindTexture(gl.TEXTURE_CUBE_MAP, cube);
           gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 1, gl.RGBA16F, size, size);
@@ -103,7 +120,7 @@ describe('prefilter shader on WebGL 2 (Chromium, SwiftShader)', () => {
             faces.push(Array.from(out));
           }
           return { faces, ms: performance.now() - started };
-        }, { vs: prefilterVertexShader, fs: prefilterFragmentShader, packed: { ...packed, data: Array.from(packed.data) }, u: { ...u, viewTable: Array.from(u.viewTable) }, size: SIZE, count: light.sources.count });
+        }, { vs: prefilterVertexShader, fs: prefilterFragmentShader, packed: { ...packed, data: Array.from(packed.data) }, u: { ...u, viewTable: Array.from(u.viewTable) }, size: SIZE, count: light.sources.count, glossy: Array.from(glossyUniform), glossyCount: glossy ? glossy.bands * glossy.bands : 0 });
         expect(result, 'WebGL 2 with EXT_color_buffer_float').not.toBeNull();
         let peak = 0, worst = 0;
         for (let f = 0; f < 6; f++) {
@@ -115,7 +132,7 @@ describe('prefilter shader on WebGL 2 (Chromium, SwiftShader)', () => {
             }
           }
         }
-        console.log(`${material.model}: ${light.sources.count} sources, 6 × ${SIZE}² texels in ${result!.ms.toFixed(0)} ms (incl. read-back); worst ${(100 * worst / peak).toFixed(3)} % of peak ${peak.toFixed(2)}`);
+        console.log(`${material.model}${withSheen ? ' + sheen' : ''}: ${light.sources.count} sources, 6 × ${SIZE}² texels in ${result!.ms.toFixed(0)} ms (incl. read-back); worst ${(100 * worst / peak).toFixed(3)} % of peak ${peak.toFixed(2)}`);
         expect(peak).toBeGreaterThan(0.5);
         expect(worst / peak).toBeLessThan(2e-3); // half-float storage: 2⁻¹¹ relative
       } finally {

@@ -233,7 +233,7 @@ describe('app helpers', () => {
     design.setStrokes([highlightStroke()]);
     const specular = design.solve([0, 0.3826834, 0, 0.9238795]);
     const diffuse = defaultLighting();
-    const files = environmentFiles(diffuse, specular, 64);
+    const files = environmentFiles({ sh: diffuse, diffuse }, specular, 64);
     expect(files.map((f) => f.name)).toEqual(['environment.hdr', 'diffuse.hdr', 'specular.hdr', 'lighting.json']);
     const [environment, d, s] = files.slice(0, 3).map((f) => decodeRGBE(f.bytes));
     const expectedS = cubeToLatLong(specular.cube, 64, specular.rotation);

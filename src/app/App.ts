@@ -877,8 +877,8 @@ export class App {
   /** environment.hdr (diffuse + specular), diffuse.hdr, specular.hdr and lighting.json. */
   private exportEnvironment(): void {
     try {
-      const specular = this.engine.specularForExport();
-      this.downloadAll(environmentFiles(this.engine.lighting, specular, EXPORT_WIDTH));
+      const { sh, diffuse, specular } = this.engine.exportLighting();
+      this.downloadAll(environmentFiles({ sh, diffuse }, specular, EXPORT_WIDTH));
       const lights = specular?.lightCount ?? 0;
       this.status.show(`Exported environment.hdr (diffuse + ${lights} specular light${lights === 1 ? '' : 's'}), diffuse.hdr, specular.hdr and lighting.json (${this.engine.lighting.bands} bands)` +
         `${this.engine.stale ? ': the light shown is out of date, press Solve and export again for the latest strokes' : ''}.`);
@@ -889,7 +889,7 @@ export class App {
 
   /** The specular cube as a vertical cross or six faces, HDR or EXR. */
   private async exportCube(layout: CubeLayout, format: CubeFileFormat): Promise<void> {
-    const specular = this.engine.specularForExport();
+    const { specular } = this.engine.exportLighting();
     if (!specular) {
       this.status.show('There is no specular light yet: it is solved once the light transport is ready.');
       return;

@@ -14,9 +14,12 @@
 //
 // The specular half (SpecularEngine.ts, paper §4.2) gets the same visible strokes in the same
 // order, so stroke indices agree between the two designs; its cube of lights is solved with the
-// diffuse light and prefiltered by the viewport. While a stroke is being painted only its own half
-// re-solves (a growing diffuse stroke does not move the specular lights, nor the other way round),
-// and a live specular stroke is prefiltered coarsely until it ends. A rotation turns both halves.
+// diffuse light and prefiltered by the viewport. With `solver.coupled` (the default) the two are
+// one solve (coupledSolve.ts): one environment, its SH part and lights, whose whole diffuse light
+// the model shows and whose highlight includes the lobe's view of the SH part, as a path tracer
+// renders the exported map; a live stroke runs one round of it and its end the converged solve.
+// Uncoupled (the paper's two maps), only a live stroke's own half re-solves. A live specular
+// stroke is prefiltered coarsely until it ends. A rotation turns both halves.
 
 import type { Quaternion, Session, Stroke, SurfacePoint } from '../core/formats/Session.ts';
 import type { TransferOptions } from '../core/prt/transferOptions.ts';
@@ -33,7 +36,9 @@ import type { StatusBar } from './ui/StatusBar.ts';
 import { strokeIndexAt } from './strokePicking.ts';
 import { visibleStrokes } from './strokeUi.ts';
 import type { RotationSource } from './tools/RotationDrag.ts';
-import { SpecularEngine, mergeTargets, type SpecularSolveReport } from './SpecularEngine.ts';
+import { SpecularEngine, mergeTargets, type CoupledSolveReport, type SpecularSolveReport } from './SpecularEngine.ts';
+import { CoupledSolver } from '../core/design/coupledSolve.ts';
+import { isCoupled } from '../core/formats/Session.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
 
 export interface SolveReport {
@@ -68,6 +73,15 @@ export class DesignEngine {
   lighting: DesignLighting = defaultLighting();
   /** The lighting in the design's frame (before the session rotation), from the last solve. */
   frameLighting: DesignLighting = this.lighting;
+  /**
+   * The environment's SH part in the design's frame: with a coupled solve (coupledSolve.ts)
+   * frameLighting is all of the environment's diffuse light (this plus the lights' projection),
+   * which the model and the corner sphere show; the exported map holds this and the lights.
+   */
+  frameSH: DesignLighting = this.lighting;
+  private readonly coupled = new CoupledSolver();
+  /** Id of the stroke being painted (any kind), or null. */
+  private liveStroke: string | null = null;
   /** True when strokes changed since the lighting was solved (deferred mode). */
   stale = false;
   /** The specular design, and what it last solved (with the rotation shown). */
@@ -216,6 +230,7 @@ export class DesignEngine {
     if (continuing) this.visible[last] = stroke;
     else this.visible.push(stroke);
     if (stroke.kind === 'specular') this.liveSpecular = stroke.id;
+    this.liveStroke = stroke.id;
     if (solve) this.solve({ diffuse: stroke.kind === 'diffuse', specular: stroke.kind === 'specular' });
     else this.markStale();
   }
@@ -224,7 +239,14 @@ export class DesignEngine {
   adoptState(next: DesignState): void {
     this.state = next;
     this.visible = visibleStrokes(next.session.strokes);
-    if (this.liveSpecular !== null) {
+    const wasLive = this.liveStroke !== null;
+    this.liveStroke = null;
+    if (wasLive && this.isCoupled()) {
+      // A live coupled update ran one round: the finished stroke gets the converged light.
+      this.liveSpecular = null;
+      if (this.specular.unsettled && !this.stale) this.solve();
+      else if (this.specularLighting) this.viewport.setSpecular(this.specularLighting);
+    } else if (this.liveSpecular !== null) {
       this.liveSpecular = null;
       // Live updates stop the NNLS early; the finished stroke gets the converged light (and the full prefilter).
       if (this.specular.unsettled && !this.stale) this.solve({ diffuse: false, specular: true });
@@ -252,14 +274,27 @@ export class DesignEngine {
     return this.view?.overlay.selectedVertexCount ?? 0;
   }
 
-  /** Solves the lighting from the painted strokes (both halves, or `parts`) and shows it. */
+  /** Whether the session solves one environment for both brushes (coupledSolve.ts). */
+  private isCoupled(): boolean {
+    return this.state !== null && isCoupled(this.state.session.solver) && this.specular.ready;
+  }
+
+  /**
+   * Solves the lighting from the painted strokes (both halves, or `parts`) and shows it. Coupled,
+   * both halves always: each one's paint asks something of the other's light.
+   */
   solve(parts: SolveParts = BOTH): void {
     const state = this.state;
     if (!this.design || !state) return;
+    if (this.isCoupled()) {
+      this.solveCoupled(state);
+      return;
+    }
     const started = performance.now();
     if (parts.diffuse) {
       try {
         this.frameLighting = this.design.solve(state.session.solver, IDENTITY_QUATERNION as Quaternion);
+        this.frameSH = this.frameLighting;
         this.lighting = rotated(this.frameLighting, state.session.rotation);
       } catch (error) {
         this.status.error(`Solve failed: ${(error as Error).message}`);
@@ -284,14 +319,46 @@ export class DesignEngine {
     this.onSolved?.({ lighting: this.lighting, paintedVertices: this.design.paintedVertexCount, milliseconds, diffuse: parts.diffuse, specular });
   }
 
+  private solveCoupled(state: DesignState): void {
+    const live = this.liveStroke !== null;
+    let report: CoupledSolveReport | null = null;
+    try {
+      report = this.specular.solveCoupled(this.coupled, this.design!, state.session.solver, state.session.rotation, { live });
+    } catch (error) {
+      this.status.error(`Solve failed: ${(error as Error).message}`);
+      return;
+    }
+    if (!report) return;
+    const { coupled, milliseconds } = report;
+    this.frameLighting = coupled.diffuse;
+    this.frameSH = coupled.sh;
+    this.lighting = rotated(this.frameLighting, state.session.rotation);
+    this.specularLighting = coupled.specular;
+    this.viewport.setSpecular(coupled.specular, { preview: this.liveSpecular !== null || this.livePreview || live });
+    this.stale = false;
+    this.showLighting();
+    this.onSolved?.({
+      lighting: this.lighting, paintedVertices: this.design!.paintedVertexCount, milliseconds, diffuse: true,
+      specular: { lighting: coupled.specular, milliseconds },
+    });
+  }
+
   /**
-   * The specular light for export: solved from scratch (as the command line solves it, light for
-   * light) unless the shown light is out of date (deferred mode), when the shown one is exported.
+   * The light for export — the environment's SH part, its whole diffuse light (lighting.json) and
+   * the lights — solved from scratch (as the command line solves it, light for light) unless the
+   * shown light is out of date (deferred mode), when the shown one is exported. Rotation applied.
    */
-  specularForExport(): SpecularLighting | null {
+  exportLighting(): { sh: DesignLighting; diffuse: DesignLighting; specular: SpecularLighting | null } {
     const state = this.state;
-    if (this.stale || !state || !this.design) return this.specularLighting;
-    return this.specular.solve(state.session.rotation, { exact: true })?.lighting ?? this.specularLighting;
+    const shown = { sh: state ? rotated(this.frameSH, state.session.rotation) : this.lighting, diffuse: this.lighting, specular: this.specularLighting };
+    if (this.stale || !state || !this.design) return shown;
+    if (this.isCoupled()) {
+      const report = this.specular.solveCoupled(this.coupled, this.design, state.session.solver, state.session.rotation, { exact: true });
+      if (!report) return shown;
+      const { coupled } = report;
+      return { sh: rotated(coupled.sh, state.session.rotation), diffuse: rotated(coupled.diffuse, state.session.rotation), specular: coupled.specular };
+    }
+    return { ...shown, specular: this.specular.solve(state.session.rotation, { exact: true })?.lighting ?? this.specularLighting };
   }
 
   /** Both designs' painted vertices (marks and picking), or null before the transfer. */

@@ -4,7 +4,9 @@
 // result (a cube of lights and its source list) goes to the viewport, which prefilters it on the
 // GPU (render/SpecularCubeTexture.ts). DOM-free.
 
-import type { Material, Quaternion, Session, Stroke } from '../core/formats/Session.ts';
+import type { Material, Quaternion, Session, SolverSettings, Stroke } from '../core/formats/Session.ts';
+import type { DiffuseDesign } from '../core/design/DiffuseDesign.ts';
+import type { CoupledLighting, CoupledSolver } from '../core/design/coupledSolve.ts';
 import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
 import type { PaintTargets } from '../core/strokes/paintTargets.ts';
 import { SpecularDesign } from '../core/specular/SpecularDesign.ts';
@@ -107,6 +109,33 @@ export class SpecularEngine {
     this.pendingMs = 0;
     return { lighting, milliseconds };
   }
+
+  /**
+   * The coupled solve of both designs (coupledSolve.ts): one environment for the diffuse paint of
+   * `diffuse` and this design's highlights, in the design frame; its lights shown with `rotation`.
+   * `live`: one round, the lights' live step (`unsettled` until a full solve); `exact`: from nothing.
+   */
+  solveCoupled(solver: CoupledSolver, diffuse: DiffuseDesign, settings: SolverSettings, rotation: Quaternion,
+    options: { exact?: boolean; live?: boolean } = {}): CoupledSolveReport | null {
+    if (!this.design || !this.material) return null;
+    const started = performance.now();
+    const live = options.live === true && !options.exact;
+    const coupled = solver.solve(diffuse, this.design, this.material, settings, IDENTITY, { live, warmStart: !options.exact });
+    coupled.specular = { ...coupled.specular, rotation: [...rotation] };
+    this.unsettled = live;
+    this.lighting = coupled.specular;
+    const milliseconds = this.pendingMs + performance.now() - started;
+    this.pendingMs = 0;
+    return { coupled, milliseconds };
+  }
+}
+
+const IDENTITY: Quaternion = [0, 0, 0, 1];
+
+/** A coupled solve's answer (coupledSolve.ts, design frame), with the CPU time it took. */
+export interface CoupledSolveReport {
+  coupled: CoupledLighting;
+  milliseconds: number;
 }
 
 /** Whether two session materials differ in what the specular design uses. */

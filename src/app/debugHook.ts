@@ -1,7 +1,8 @@
 // `window.__illumbrush`: a few read-outs for browser tests and the frame-time benchmark, nothing
 // that changes the design. camera(): the orbit camera; project(points): page coordinates of model
 // points; timeFrames(n): milliseconds per synchronous frame (render + corner, waited for);
-// specular(): the last specular solve's figures; timeSpecularUpdates(n): a live update, timed.
+// specular(): the last specular solve's figures; timeSpecularUpdates(n): a live update, timed;
+// specularShading(on): draw with or without the highlight (the diffuse shading alone).
 
 import { Vector3, type PerspectiveCamera, type WebGLRenderer } from 'three';
 import type { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
@@ -84,6 +85,11 @@ export function installDebugHook(host: DebugHost): void {
       return ms;
     },
     specular: () => host.specular(),
+    /** Shades with the specular light or without it (the diffuse shading alone), and draws a frame. */
+    specularShading: (on: boolean) => {
+      host.specularShading(on);
+      host.renderNow();
+    },
     /** n specular updates (solve + prefilter), each waited for: ms per update, GPU included. */
     timeSpecularUpdates: (n: number) => {
       const gl = host.renderer.getContext();

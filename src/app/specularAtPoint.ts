@@ -4,7 +4,8 @@
 // The viewport shades specular per fragment with the interpolated position and normal
 // (render/specularShading.glsl.ts), the formula of core/specular/specularShading.ts:
 //   v = normalize(e − x), μ = n·v (S = 0 where μ ≤ 0), r = 2μn − v, r_d = R(q)⁻¹ r,
-//   S = k_s ⊙ g(μ) ⊙ P(r_d),   P(r) = Σ_u K(r·d_u) E_u   (prefilteredRadiance).
+//   S = k_s ⊙ g(μ) ⊙ P(r_d),   P(r) = Σ_u K(r·d_u) E_u   (prefilteredRadiance),
+// plus, coupled, the lobe's view of the SH part, Σᵢ glossyᵢ Yᵢ(r_d).
 // Only r_d depends on q, so everything else is computed once per point. The viewport samples P
 // from a prefiltered cube instead of summing it (≤ 0.3 % of the peak apart, per its header).
 
@@ -16,12 +17,15 @@ import type { SpecularMaterial } from '../core/specular/SpecularMaterial.ts';
 import { lobeKernel, viewScaleFunction } from '../core/specular/specularLobe.ts';
 import { mirrorDirection } from '../core/specular/specularShading.ts';
 import { prefilteredRadiance, type SpecularSources } from '../core/specular/specularSources.ts';
+import { addGlossy, type GlossySH } from '../core/specular/lobeBandFactors.ts';
 
 /** The specular light as shading reads it (a SpecularLighting fits). */
 export interface SpecularShadingLight {
   /** Design-frame source list for `material`'s lobe. */
   sources: SpecularSources;
   material: SpecularMaterial;
+  /** The lobe's view of a coupled environment's SH part (SpecularLighting.glossy). */
+  glossy?: GlossySH;
 }
 
 /** Position x and unit interpolated normal n of a surface point (barycentric blends, as the rasteriser does). */
@@ -47,7 +51,7 @@ export function surfacePositionNormal(mesh: TriangleMesh, point: SurfacePoint): 
  * eye sees the back of the point, no normal, or no lights): then the drag needs no callback.
  */
 export function specularAtPoint(mesh: TriangleMesh, point: SurfacePoint, eye: ArrayLike<number>, light: SpecularShadingLight): SpecularRadiance | null {
-  if (light.sources.count === 0) return null;
+  if (light.sources.count === 0 && !light.glossy) return null;
   const surface = surfacePositionNormal(mesh, point);
   if (!surface) return null;
   const { position: x, normal: n } = surface;
@@ -58,7 +62,8 @@ export function specularAtPoint(mesh: TriangleMesh, point: SurfacePoint, eye: Ar
   const r = new Float64Array(3);
   const mu = mirrorDirection(n[0], n[1], n[2], vx, vy, vz, r);
   if (!(mu > 0)) return null;
-  const { material, sources } = light;
+  const { material, sources, glossy } = light;
+  const y = glossy ? new Float64Array(glossy.bands * glossy.bands) : null;
   const g = viewScaleFunction(material)(mu);
   const scale = [material.specular[0] * g, material.specular[1] * g, material.specular[2] * g];
   const kernel = lobeKernel(material);
@@ -67,6 +72,7 @@ export function specularAtPoint(mesh: TriangleMesh, point: SurfacePoint, eye: Ar
   return (q: Quaternion, out: Float64Array) => {
     environmentLookupDirection(q, r[0], r[1], r[2], rd);
     prefilteredRadiance(sources, kernel, rd[0], rd[1], rd[2], p);
+    if (glossy && y) addGlossy(glossy, rd[0], rd[1], rd[2], p, y);
     out[0] = scale[0] * p[0];
     out[1] = scale[1] * p[1];
     out[2] = scale[2] * p[2];

@@ -1,7 +1,7 @@
 // The environment and the specular cube as files, from the app (docs/contract.md's outputs, made as
 // the command line makes them, src/cli/solveCommand.ts): environment.hdr = the diffuse SH image
 // plus the specular cube as a lat-long image (session rotation applied), pixel by pixel;
-// diffuse.hdr and specular.hdr the two parts; lighting.json the SH coefficients. The specular cube
+// diffuse.hdr and specular.hdr the two parts; lighting.json the SH of its whole diffuse light. The specular cube
 // also as a vertical cross or six faces (three.js's px…nz layout), Radiance HDR or OpenEXR
 // (32-bit float, ZIP: a light's radiance can exceed half float's 65504).
 
@@ -31,10 +31,15 @@ function hdr(name: string, width: number, height: number, rgb: Float32Array): Ou
   return { name, bytes: encodeRGBE(width, height, rgb) as Uint8Array<ArrayBuffer>, type: HDR_TYPE };
 }
 
-/** environment.hdr, diffuse.hdr, specular.hdr (W × W/2) and lighting.json of the shown design. */
-export function environmentFiles(diffuseLighting: DesignLighting, specular: SpecularLighting | null, width: number): OutputFile[] {
+/**
+ * environment.hdr, diffuse.hdr, specular.hdr (W × W/2) and lighting.json of the shown design:
+ * `sh` the environment's SH part (diffuse.hdr), `diffuse` its whole diffuse light (lighting.json;
+ * the same lighting unless the solve is coupled, when it adds the lights' SH projection).
+ */
+export function environmentFiles(parts: { sh: DesignLighting; diffuse: DesignLighting }, specular: SpecularLighting | null, width: number): OutputFile[] {
   const height = width / 2;
-  const diffuse = shToLatLong(diffuseLighting.coefficients, diffuseLighting.bands, width);
+  const diffuseLighting = parts.diffuse;
+  const diffuse = shToLatLong(parts.sh.coefficients, parts.sh.bands, width);
   const specularImage = specular ? cubeToLatLong(specular.cube, width, specular.rotation) : new Float32Array(diffuse.length);
   const environment = new Float32Array(diffuse.length);
   for (let k = 0; k < diffuse.length; k++) environment[k] = diffuse[k] + specularImage[k];

@@ -6,7 +6,7 @@
 
 import type { Vec3 } from '../core/formats/Session.ts';
 import { shadingFile } from '../core/formats/outputFiles.ts';
-import { specularRadianceFromSH, specularRadianceFromSources } from '../core/specular/specularShading.ts';
+import { specularRadianceFromSources } from '../core/specular/specularShading.ts';
 import { loadDesignInput } from './loadInput.ts';
 import { checkSupported, runDesign } from './designPipeline.ts';
 import { jsonText, writeOutputFile } from './writeOutput.ts';
@@ -15,10 +15,9 @@ import { note } from './progress.ts';
 export async function shadeCommand(sessionPath: string, eye: Vec3, outFile: string): Promise<void> {
   const input = await loadDesignInput(sessionPath);
   checkSupported(input);
-  const { radiance: diffuse, specular, shPart, coupled } = await runDesign(input);
-  const radiance = specularRadianceFromSources(input.mesh, specular.sources, specular.material, eye, specular.rotation);
-  const glossy = coupled ? specularRadianceFromSH(input.mesh, shPart, specular.material, eye) : null;
-  for (let k = 0; k < radiance.length; k++) radiance[k] += diffuse[k] + (glossy ? glossy[k] : 0);
+  const { radiance: diffuse, specular } = await runDesign(input);
+  const radiance = specularRadianceFromSources(input.mesh, specular.sources, specular.material, eye, specular.rotation, specular.glossy);
+  for (let k = 0; k < radiance.length; k++) radiance[k] += diffuse[k];
   await writeOutputFile(outFile, jsonText(shadingFile(eye, radiance)));
   note(`wrote ${outFile} (${radiance.length / 3} vertices)`);
 }

@@ -14,6 +14,7 @@ import type { Quaternion } from '../core/formats/Session.ts';
 import type { CubeMap } from '../core/specular/CubeMap.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
 import { environmentLookupMatrix } from '../core/rotation/quaternion.ts';
+import { MAX_SH_BANDS } from '../core/sh/basis.ts';
 import {
   MIN_PREFILTER_SIZE, VIEW_TABLE_SIZE, lobeUniforms, packSources, prefilterFaceSize, prefilterFragmentShader, prefilterVertexShader,
 } from './specularShading.glsl.ts';
@@ -77,7 +78,10 @@ export class SpecularCubeTexture {
       glslVersion: GLSL3,
       vertexShader: prefilterVertexShader,
       fragmentShader: prefilterFragmentShader,
-      uniforms: { ...shared, uFace: { value: 0 }, uFaceSize: { value: 1 }, uSources: { value: null }, uSourceCount: { value: 0 }, uSourceWidth: { value: 1 } },
+      uniforms: {
+        ...shared, uFace: { value: 0 }, uFaceSize: { value: 1 }, uSources: { value: null }, uSourceCount: { value: 0 }, uSourceWidth: { value: 1 },
+        uGlossy: { value: Array.from({ length: MAX_SH_BANDS * MAX_SH_BANDS }, () => new Vector3()) }, uGlossyCount: { value: 0 },
+      },
       depthTest: false,
       depthWrite: false,
     });
@@ -94,7 +98,7 @@ export class SpecularCubeTexture {
 
   /** Benchmarks: shading with the specular light (true: when there is one) or without it. */
   setShading(on: boolean): void {
-    this.on.value = on && this.lighting !== null && this.lighting.sources.count > 0;
+    this.on.value = on && this.lighting !== null && (this.lighting.sources.count > 0 || this.lighting.glossy !== undefined);
   }
 
   /** Face size of the prefiltered cube now in use (0: none). */
@@ -115,7 +119,7 @@ export class SpecularCubeTexture {
   update(renderer: WebGLRenderer, lighting: SpecularLighting | null, options: { preview?: boolean } = {}): void {
     const started = performance.now();
     this.lighting = lighting;
-    const active = lighting !== null && lighting.sources.count > 0;
+    const active = lighting !== null && (lighting.sources.count > 0 || lighting.glossy !== undefined);
     this.on.value = active;
     if (!lighting) return;
     this.setRotation(lighting.rotation);
@@ -157,6 +161,9 @@ export class SpecularCubeTexture {
     p.uSources.value = this.sourcesTexture;
     p.uSourceCount.value = lighting.sources.count;
     p.uSourceWidth.value = packed.width;
+    const glossy = lighting.glossy, slots = p.uGlossy.value as Vector3[];
+    p.uGlossyCount.value = glossy ? glossy.bands * glossy.bands : 0;
+    if (glossy) for (let i = 0; i < glossy.bands * glossy.bands; i++) slots[i].set(glossy.coefficients[3 * i], glossy.coefficients[3 * i + 1], glossy.coefficients[3 * i + 2]);
     p.uFaceSize.value = size;
     const previous = renderer.getRenderTarget();
     const previousFace = renderer.getActiveCubeFace();

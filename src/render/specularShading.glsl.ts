@@ -22,6 +22,8 @@ import type { SpecularLobe } from '../core/specular/SpecularMaterial.ts';
 import { GGX_VIEW_TABLE_SIZE, ggxAlpha, ggxLobeNormalization, ggxViewScaleTable, lobeHalfMaxAngle } from '../core/specular/specularLobe.ts';
 import type { SpecularSources } from '../core/specular/specularSources.ts';
 import { glslFloat } from './glslFloat.ts';
+import { shBasisGlsl } from './shBasis.glsl.ts';
+import { MAX_SH_BANDS } from '../core/sh/basis.ts';
 
 /** The lobe as the shaders take it (see the header). */
 export interface LobeUniforms {
@@ -154,16 +156,25 @@ precision highp int;
 precision highp sampler2D;
 ${lobeGlsl}
 ${cubeFaceDirectionGlsl}
+${shBasisGlsl(MAX_SH_BANDS)}
 uniform int uFace;
 uniform float uFaceSize;
 uniform sampler2D uSources;
 uniform int uSourceCount;
 uniform int uSourceWidth;
+// SpecularLighting.glossy: the lobe's view of the environment's SH part (uGlossyCount = bands², 0: none).
+uniform vec3 uGlossy[${MAX_SH_BANDS * MAX_SH_BANDS}];
+uniform int uGlossyCount;
 out vec4 fragColor;
 void main() {
   vec2 st = gl_FragCoord.xy / uFaceSize;
   vec3 d = normalize(cubeFaceDirection(uFace, 2.0 * st.x - 1.0, 2.0 * st.y - 1.0));
   vec3 sum = vec3(0.0);
+  if (uGlossyCount > 0) {
+    float Y[${MAX_SH_BANDS * MAX_SH_BANDS}];
+    shBasis(d, Y);
+    for (int i = 0; i < uGlossyCount; i++) sum += uGlossy[i] * Y[i];
+  }
   for (int u = 0; u < uSourceCount; u++) {
     int t = 2 * u;
     vec3 direction = texelFetch(uSources, ivec2(t % uSourceWidth, t / uSourceWidth), 0).xyz;

@@ -5,7 +5,7 @@
 // current state says after every undo, redo or file opened. The Yaw / Pitch / Roll fields show the
 // lighting rotation (live while it is dragged) and edit it on `change`, one undo step each.
 
-import type { Quaternion, Session } from '../../core/formats/Session.ts';
+import { isCoupled, type Quaternion, type Session } from '../../core/formats/Session.ts';
 import { isIdentityRotation } from '../../core/design/lightingRotation.ts';
 import { ROTATION_AXES, anglesInDegrees, formatDegrees, type RotationAxis } from '../rotationFields.ts';
 import type { DesignEdit } from '../DesignDocument.ts';
@@ -75,6 +75,7 @@ export class Panel {
     ui.maxBands.addEventListener('change', () => editSession((s) => ({ kind: 'solver', solver: { ...s.solver, bands: Number(ui.maxBands.value) } })));
     ui.nonNegative.addEventListener('change', () => editSession((s) => ({ kind: 'solver', solver: { ...s.solver, nonNegative: ui.nonNegative.checked } })));
     ui.adaptive.addEventListener('change', () => editSession((s) => ({ kind: 'solver', solver: { ...s.solver, adaptive: ui.adaptive.checked } })));
+    ui.coupled.addEventListener('change', () => editSession((s) => ({ kind: 'solver', solver: { ...s.solver, coupled: ui.coupled.checked } })));
     ui.shadows.addEventListener('change', () => editSession((s) => ({ kind: 'transfer', transfer: { ...s.transfer, shadows: ui.shadows.checked } })));
     ui.samples.addEventListener('change', () => editSession((s) => ({ kind: 'transfer', transfer: { ...s.transfer, samples: Number(ui.samples.value) } })));
   }
@@ -95,6 +96,7 @@ export class Panel {
     ui.maxBands.value = String(session.solver.bands);
     ui.nonNegative.checked = session.solver.nonNegative;
     ui.adaptive.checked = session.solver.adaptive;
+    ui.coupled.checked = isCoupled(session.solver);
     ui.shadows.checked = session.transfer.shadows;
     const samples = String(session.transfer.samples);
     if (![...ui.samples.options].some((o) => o.value === samples)) ui.samples.add(new Option(samples));

@@ -40,6 +40,7 @@ export function findControls() {
     maxBands: byId('max-bands', HTMLSelectElement),
     nonNegative: byId('non-negative', HTMLInputElement),
     adaptive: byId('adaptive', HTMLInputElement),
+    coupled: byId('coupled', HTMLInputElement),
     showPanorama: byId('show-panorama', HTMLInputElement),
     panorama: byId('panorama', HTMLCanvasElement),
     lightingReadout: byId('lighting-readout', HTMLParagraphElement),

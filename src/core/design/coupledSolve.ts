@@ -10,15 +10,18 @@
 // (lobeBandFactors.ts, Funk–Hecke), b_p its painted highlight / κ (SpecularDesign.ts's units).
 // L = L_SH + L_lights is then ≥ 0 everywhere.
 //
-// Solved by block coordinate descent: the SH step minimises E over c with w held (the dual
-// active-set QP of LightingSolver, on the diffuse normal equations plus the units' rows), the
-// light step over w with c held (SpecularDesign's NNLS, given the lobe's view of L_SH to take off
-// its targets and the diffuse rows as a low-rank term of its normal matrix). Each step is exact
-// for its block and warm-started, so E falls monotonically; E is a convex quadratic and each block
-// problem is convex with its own constraints, so the iterates approach the joint minimum (Tseng,
-// "Convergence of a block coordinate descent method", JOTA 2001), checked against the joint QP
-// solved directly in test/coupled-solve.test.ts. A live update runs one round (SH step, then the
-// lights' live step); a full solve runs rounds until E falls by less than TOLERANCE of itself.
+// Solved in rounds of two steps. The SH step minimises E over c with w held (the dual active-set
+// QP of LightingSolver, on the diffuse normal equations plus the units' rows); the light step over
+// w with c held (SpecularDesign's NNLS, given the lobe's view of L_SH to take off its targets and
+// the diffuse rows as a low-rank term of its normal matrix). Each is exact for its block and
+// warm-started, so E falls monotonically — block coordinate descent, which converges to the joint
+// minimum (Tseng, "Convergence of a block coordinate descent method", JOTA 2001) but slowly where
+// the lights' diffuse light and the SH part can stand in for each other (hundreds of rounds on a
+// broad design). So a live update runs one such round, and a full solve, after BLOCK_ROUNDS of
+// them have found which lights are lit, makes its SH step the joint QP over [c; w_lit]
+// (jointStep: the exact minimum with the unlit lights at zero), which the light step then
+// confirms — or lets more lights in, and the next joint step takes them: a few rounds in all,
+// checked against the joint QP over every light in test/coupled-solve.test.ts.
 //
 // With no diffuse paint the SH part is the default light, held (as the uncoupled solve shows it):
 // the lights then make the highlights over it.
@@ -32,7 +35,9 @@ import type { SpecularDesign, SpecularCells, SpecularCoupling } from '../specula
 import type { SpecularLighting } from '../specular/SpecularLighting.ts';
 import { lobeKernel } from '../specular/specularLobe.ts';
 import { lobeBandFactors, lobeViewOfSH } from '../specular/lobeBandFactors.ts';
-import { LightingSolver } from '../solve/LightingSolver.ts';
+import { LightingSolver, RIDGE } from '../solve/LightingSolver.ts';
+import { DualActiveSetQP } from '../solve/activeSetQP.ts';
+import { constraintMatrix } from '../solve/constraintDirections.ts';
 import { NormalEquations } from '../solve/NormalEquations.ts';
 import { adaptiveBands, numericalRank } from '../solve/adaptiveBands.ts';
 import { choleskyFactor } from '../solve/cholesky.ts';
@@ -42,7 +47,9 @@ import type { SpecularMaterial } from '../specular/SpecularMaterial.ts';
 /** A full solve stops when a round lowers E by less than this fraction of E (or of E's scale). */
 const TOLERANCE = 1e-6;
 /** Rounds a full solve may take. */
-const MAX_ROUNDS = 200;
+const MAX_ROUNDS = 50;
+/** Block rounds before the joint QP takes over (they find which lights are lit). */
+const BLOCK_ROUNDS = 3;
 
 export interface CoupledLighting {
   /** The SH part of L (design frame, or rotated when asked), at the bands the solve used. */
@@ -101,7 +108,13 @@ export class CoupledSolver {
     let objective = Infinity, first = Infinity, rounds = 0, converged = false;
     const maxRounds = live ? 1 : (options.maxRounds ?? MAX_ROUNDS);
     while (rounds < maxRounds) {
-      if (!fixedSH && (warm || rounds > 0)) c = this.shStep(ne, specular, projections, units, factors, bands, albedo, ks, settings);
+      // Past the first BLOCK_ROUNDS, the SH step is the joint QP over the SH part and the lit
+      // lights (jointStep), which the light step then confirms or corrects (lights entering).
+      if (!fixedSH && (warm || rounds > 0)) {
+        c = !live && rounds >= BLOCK_ROUNDS
+          ? this.jointStep(ne, specular, projections, units, factors, bands, albedo, ks, settings)
+          : this.shStep(ne, specular, projections, units, factors, bands, albedo, ks, settings);
+      }
       lighting = specular.solve(rotation, { live, warmStart: warm || rounds > 0, couple });
       rounds++;
       const next = this.objective(ne, c, specular, projections, units, factors, bands, albedo, ks);
@@ -109,7 +122,7 @@ export class CoupledSolver {
       objective = next;
       if (rounds === 1) first = next;
       // Converged: a round gains less than TOLERANCE of E, or E is at rounding level of where it began.
-      if (fixedSH || drop <= TOLERANCE * next || next <= 1e-14 * first) { converged = true; break; }
+      if (fixedSH || Math.abs(drop) <= TOLERANCE * next || next <= 1e-14 * first) { converged = true; break; }
     }
     this.sh = c;
 
@@ -120,7 +133,11 @@ export class CoupledSolver {
       for (let i = 0; i < n; i++) for (let ch = 0; ch < 3; ch++) total[3 * i + ch] += projections[p * n + i] * w[3 * p + ch];
     }
     const turn = (l: DesignLighting) => (isIdentityRotation(rotation) ? l : rotateLighting(l, rotation));
-    return { sh: turn(shPart), diffuse: turn({ bands, coefficients: total }), specular: lighting!, rounds, converged, objective };
+    // The highlight sees the SH part too: its lobe view, K̂ₗ cᵢ, rides with the lights (design frame).
+    const glossy = new Float64Array(3 * n);
+    for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) for (let ch = 0; ch < 3; ch++) glossy[3 * i + ch] = factors[l] * c[3 * i + ch];
+    const specularLighting: SpecularLighting = { ...lighting!, glossy: { bands, coefficients: glossy } };
+    return { sh: turn(shPart), diffuse: turn({ bands, coefficients: total }), specular: specularLighting, rounds, converged, objective };
   }
 
   /** Forget the warm start (the next solve starts from nothing). */
@@ -174,12 +191,7 @@ export class CoupledSolver {
     const n = ne.n, count = units.count;
     const system = specular.cellSystem();
     const w = specular.intensities();
-    // Each unit's row √W_p Ĝ_p, Ĝ_p,i = K̂_l(i) Y_i(ρ̄_p).
-    const rows = new Float64Array(count * n), y = new Float64Array(n);
-    for (let p = 0; p < count; p++) {
-      evalSH(bands, units.directions[3 * p], units.directions[3 * p + 1], units.directions[3 * p + 2], y);
-      for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) rows[p * n + i] = units.roots[p] * factors[l] * y[i];
-    }
+    const rows = unitRows(units, factors, bands, n);
     // The band count: as the uncoupled solve adapts it, on all the rows the SH part answers to.
     const combined = ne.H.slice();
     addOuterProducts(combined, rows, count, n, 1);
@@ -204,6 +216,80 @@ export class CoupledSolver {
       const result = this.shSolvers[ch].solve(channel, { maxBands: used, nonNegative: settings.nonNegative, adaptive: false });
       for (let i = 0; i < used * used; i++) c[3 * i + ch] = result.coefficients[3 * i + ch];
     }
+    return c;
+  }
+
+  /**
+   * The joint minimum of E over the SH part and the lights lit now (the others held at zero), per
+   * channel one QP by the dual active-set method: variables [c; w_lit], constraints L_SH ≥ 0 on
+   * the constraint directions and w ≥ 0, normal matrix
+   *   [α² H_d + κ² GᵀG,   α² H_d Pᵀ + κ² Gᵀ A;   ·,   α² P H_d Pᵀ + κ² AᵀA]
+   * (G the units' SH rows, A the lights' columns, P their SH projections). Sets the lights'
+   * intensities to its answer and returns the SH part.
+   */
+  private jointStep(ne: NormalEquations, specular: SpecularDesign, projections: Float64Array, units: SpecularCells, factors: Float64Array,
+    bands: number, albedo: readonly number[], ks: readonly number[], settings: SolverSettings): Float64Array {
+    const n = ne.n, count = units.count;
+    const system = specular.cellSystem(), w0 = specular.intensities();
+    const lit: number[] = [];
+    for (let p = 0; p < count; p++) if (w0[3 * p] > 0 || w0[3 * p + 1] > 0 || w0[3 * p + 2] > 0) lit.push(p);
+    const columns = lit.map((p) => specular.lightColumn(p));
+    const G = unitRows(units, factors, bands, n);
+    const combined = ne.H.slice();
+    addOuterProducts(combined, G, count, n, 1);
+    const used = settings.adaptive ? adaptiveBands(numericalRank(combined, n), bands) : bands;
+    const nc = used * used, k = lit.length;
+    // Channel-free blocks: GᵀG, GᵀA, AᵀA, H_d Pᵀ, P H_d Pᵀ.
+    const GtG = new Float64Array(nc * nc);
+    addOuterProducts(GtG, restrict(G, count, n, nc), count, nc, 1);
+    const GtA = new Float64Array(nc * k), AtA = new Float64Array(k * k), HdPt = new Float64Array(nc * k), PHdPt = new Float64Array(k * k);
+    for (let j = 0; j < k; j++) {
+      const a = columns[j], pj = lit[j] * n;
+      for (let i = 0; i < nc; i++) {
+        let s = 0, h = 0;
+        for (let q = 0; q < count; q++) s += G[q * n + i] * a[q];
+        for (let l = 0; l < n; l++) h += ne.H[i * n + l] * projections[pj + l];
+        GtA[i * k + j] = s;
+        HdPt[i * k + j] = h;
+      }
+      for (let m = 0; m <= j; m++) {
+        const b = columns[m], pm = lit[m] * n;
+        let s = 0, h = 0;
+        for (let q = 0; q < count; q++) s += a[q] * b[q];
+        for (let i = 0; i < n; i++) {
+          let hi = 0;
+          for (let l = 0; l < n; l++) hi += ne.H[i * n + l] * projections[pj + l];
+          h += projections[pm + i] * hi;
+        }
+        AtA[j * k + m] = AtA[m * k + j] = s;
+        PHdPt[j * k + m] = PHdPt[m * k + j] = h;
+      }
+    }
+    const { A: directions, m } = constraintMatrix(used);
+    const c = new Float64Array(3 * n), w = new Float64Array(3 * count);
+    for (let ch = 0; ch < 3; ch++) {
+      const a2 = albedo[ch] * albedo[ch], k2 = ks[ch] * ks[ch];
+      const kw = ks[ch] > 0 ? k : 0, N = nc + kw; // no highlight in this channel: no lights in it either
+      const H = new Float64Array(N * N), g = new Float64Array(N);
+      for (let i = 0; i < nc; i++) {
+        for (let j = 0; j < nc; j++) H[i * N + j] = a2 * ne.H[i * n + j] + k2 * GtG[i * nc + j];
+        for (let j = 0; j < kw; j++) H[i * N + nc + j] = H[(nc + j) * N + i] = a2 * HdPt[i * k + j] + k2 * GtA[i * k + j];
+        let gb = 0;
+        for (let q = 0; q < count; q++) gb += G[q * n + i] * system.targets[3 * q + ch];
+        g[i] = a2 * ne.rhs[ch * n + i] + k2 * gb;
+      }
+      for (let j = 0; j < kw; j++) {
+        for (let l = 0; l < kw; l++) H[(nc + j) * N + nc + l] = a2 * PHdPt[j * k + l] + k2 * AtA[j * k + l];
+        let pr = 0, ab = 0;
+        for (let i = 0; i < n; i++) pr += projections[lit[j] * n + i] * ne.rhs[ch * n + i];
+        for (let q = 0; q < count; q++) ab += columns[j][q] * system.targets[3 * q + ch];
+        g[nc + j] = a2 * pr + k2 * ab;
+      }
+      const x = solveNonNegativeQP(H, g, N, directions, m, nc);
+      for (let i = 0; i < nc; i++) c[3 * i + ch] = x[i];
+      for (let j = 0; j < kw; j++) w[3 * lit[j] + ch] = x[nc + j];
+    }
+    specular.setIntensities(w);
     return c;
   }
 
@@ -238,6 +324,51 @@ export class CoupledSolver {
     }
     return total;
   }
+}
+
+/** Each unit's SH row √W_p Ĝ_p, Ĝ_p,i = K̂_l(i) Y_i(ρ̄_p): units.count × n. */
+function unitRows(units: SpecularCells, factors: Float64Array, bands: number, n: number): Float64Array {
+  const rows = new Float64Array(units.count * n), y = new Float64Array(n);
+  for (let p = 0; p < units.count; p++) {
+    evalSH(bands, units.directions[3 * p], units.directions[3 * p + 1], units.directions[3 * p + 2], y);
+    for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) rows[p * n + i] = units.roots[p] * factors[l] * y[i];
+  }
+  return rows;
+}
+
+/** The first `width` values of each of `count` rows of length n. */
+function restrict(rows: Float64Array, count: number, n: number, width: number): Float64Array {
+  const out = new Float64Array(count * width);
+  for (let p = 0; p < count; p++) out.set(rows.subarray(p * n, p * n + width), p * width);
+  return out;
+}
+
+/**
+ * min ½xᵀHx − gᵀx subject to L_SH ≥ 0 on the constraint directions (`directions`, m × nc, on the
+ * first nc variables) and the rest ≥ 0, by the dual active-set QP on the problem scaled as
+ * LightingSolver scales its own (H by its mean diagonal, a ridge of RIDGE, g by its largest entry).
+ */
+function solveNonNegativeQP(H: Float64Array, g: Float64Array, N: number, directions: Float64Array, m: number, nc: number): Float64Array {
+  let trace = 0, gMax = 0;
+  for (let i = 0; i < N; i++) { trace += H[i * N + i]; gMax = Math.max(gMax, Math.abs(g[i])); }
+  const x = new Float64Array(N);
+  if (!(trace > 0) || gMax === 0) return x;
+  const scaleH = trace / N;
+  const Hs = new Float64Array(N * N), gs = new Float64Array(N);
+  for (let i = 0; i < N; i++) {
+    for (let j = 0; j < N; j++) Hs[i * N + j] = H[i * N + j] / scaleH;
+    Hs[i * N + i] += RIDGE;
+    gs[i] = g[i] / gMax;
+  }
+  const C = new Float64Array((m + N - nc) * N);
+  for (let j = 0; j < m; j++) for (let i = 0; i < nc; i++) C[j * N + i] = directions[j * nc + i];
+  for (let j = nc; j < N; j++) C[(m + j - nc) * N + j] = 1;
+  const qp = new DualActiveSetQP(N);
+  qp.setHessian(Hs);
+  const result = qp.solve(gs, C, m + N - nc);
+  for (let i = 0; i < N; i++) x[i] = result.x[i] * (gMax / scaleH);
+  for (let i = nc; i < N; i++) x[i] = Math.max(0, x[i]);
+  return x;
 }
 
 /** H += scale · Σ_p r_p r_pᵀ over `count` rows of length n. */

@@ -434,6 +434,25 @@ export class SpecularDesign {
     return out;
   }
 
+  /**
+   * Light p's column of A (canonical positions, one value per unit: √W_q a_p(ρ̄_q)), for a solve
+   * that poses the lights' problem jointly with others (coupledSolve.ts).
+   */
+  lightColumn(p: number): Float64Array {
+    const n = this.order.length;
+    return this.A.slice(p * n, p * n + n);
+  }
+
+  /**
+   * Sets the intensities (RGB, canonical order) the next warm-started solve starts from — a joint
+   * solve's answer, which that solve then confirms or improves.
+   */
+  setIntensities(values: Float64Array): void {
+    const n = this.order.length;
+    if (values.length !== 3 * n) throw new RangeError(`specular: ${values.length} intensities for ${n} lights`);
+    for (let p = 0; p < n; p++) for (let c = 0; c < 3; c++) this.weights[3 * this.order[p] + c] = Math.max(0, values[3 * p + c]);
+  }
+
   /** Each light's intensity (RGB) in canonical order, as last solved. */
   intensities(): Float64Array {
     const n = this.order.length, out = new Float64Array(3 * n);

@@ -2,6 +2,7 @@ import type { Quaternion } from '../formats/Session.ts';
 import type { CubeMap } from './CubeMap.ts';
 import type { SpecularMaterial } from './SpecularMaterial.ts';
 import type { SpecularSources } from './specularSources.ts';
+import type { GlossySH } from './lobeBandFactors.ts';
 
 /** How well the solved light reproduces the painted highlights, seen from their painting eyes. */
 export interface SpecularFit {
@@ -34,4 +35,10 @@ export interface SpecularLighting {
   /** Lights with non-zero intensity. */
   lightCount: number;
   fit: SpecularFit;
+  /**
+   * The lobe's view of the rest of the environment (a coupled design's SH part), as SH in the
+   * design frame: coefficient-major RGB K̂ₗ cᵢ (lobeBandFactors.ts), so the highlight along r_d
+   * adds Σᵢ glossyᵢ Yᵢ(r_d) to the sources' sum. Absent: the lights alone.
+   */
+  glossy?: GlossySH;
 }

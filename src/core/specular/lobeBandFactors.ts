@@ -55,3 +55,20 @@ export function lobeViewOfSH(factors: Float64Array, coefficients: ArrayLike<numb
     out[3 * k] = r; out[3 * k + 1] = g; out[3 * k + 2] = b;
   }
 }
+
+/** SH already convolved with the lobe (SpecularLighting.glossy): coefficient-major RGB K̂ₗ cᵢ. */
+export interface GlossySH {
+  bands: number;
+  coefficients: ArrayLike<number>;
+}
+
+/** out += Σᵢ glossyᵢ Yᵢ(x, y, z) (RGB), `scratch` at least bands² long. */
+export function addGlossy(glossy: GlossySH, x: number, y: number, z: number, out: Float64Array | number[], scratch: Float64Array): void {
+  const n = glossy.bands * glossy.bands, c = glossy.coefficients;
+  evalSH(glossy.bands, x, y, z, scratch);
+  for (let i = 0; i < n; i++) {
+    out[0] += c[3 * i] * scratch[i];
+    out[1] += c[3 * i + 1] * scratch[i];
+    out[2] += c[3 * i + 2] * scratch[i];
+  }
+}

@@ -13,7 +13,7 @@ import type { SpecularMaterial } from './SpecularMaterial.ts';
 import { lobeKernel, viewScaleFunction } from './specularLobe.ts';
 import { prefilteredRadiance, specularSources, type SpecularSources } from './specularSources.ts';
 import { IDENTITY_ROTATION, isIdentityQuaternion, rotateDirection } from './rotateDirection.ts';
-import { lobeBandFactors, lobeViewOfSH } from './lobeBandFactors.ts';
+import { addGlossy, lobeBandFactors, lobeViewOfSH, type GlossySH } from './lobeBandFactors.ts';
 
 /**
  * Mirror direction of the unit view vector v (surface → eye) about unit n: r = 2(n·v)n − v,
@@ -48,11 +48,16 @@ export function vertexMirror(mesh: TriangleMesh, v: number, eye: Vec3, rotation:
   return mu;
 }
 
-/** V·3 specular radiance towards `eye` from a source list (see the header). */
-export function specularRadianceFromSources(mesh: TriangleMesh, sources: SpecularSources, material: SpecularMaterial, eye: Vec3, rotation: Quaternion = IDENTITY_ROTATION): Float32Array {
+/**
+ * V·3 specular radiance towards `eye` from a source list (see the header), plus the lobe's view of
+ * an SH part when `glossy` is given (SpecularLighting.glossy, design frame).
+ */
+export function specularRadianceFromSources(mesh: TriangleMesh, sources: SpecularSources, material: SpecularMaterial, eye: Vec3,
+  rotation: Quaternion = IDENTITY_ROTATION, glossy?: GlossySH): Float32Array {
   const count = mesh.positions.length / 3;
   const out = new Float32Array(3 * count);
-  if (sources.count === 0) return out;
+  if (sources.count === 0 && !glossy) return out;
+  const y = glossy ? new Float64Array(glossy.bands * glossy.bands) : null;
   const kernel = lobeKernel(material);
   const viewScale = viewScaleFunction(material);
   const ks = material.specular;
@@ -63,6 +68,7 @@ export function specularRadianceFromSources(mesh: TriangleMesh, sources: Specula
     const mu = vertexMirror(mesh, v, eye, q, r);
     if (mu === 0) continue;
     prefilteredRadiance(sources, kernel, r[0], r[1], r[2], radiance);
+    if (glossy && y) addGlossy(glossy, r[0], r[1], r[2], radiance, y);
     const g = viewScale(mu);
     out[3 * v] = ks[0] * g * radiance[0];
     out[3 * v + 1] = ks[1] * g * radiance[1];

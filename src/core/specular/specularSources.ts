@@ -10,6 +10,7 @@
 // prefilterCube — an approximation of this sum by bilinear interpolation). Only texels with
 // power are listed, so a cube of a few painted lights is a short list.
 
+import { addGlossy, type GlossySH } from './lobeBandFactors.ts';
 import type { SpecularLobe } from './SpecularMaterial.ts';
 import { cubeTexelDirections, createCubeMap, faceSolidAngles, faceDirection, type CubeMap } from './CubeMap.ts';
 import { cubeTexelPower } from './cubeLayouts.ts';
@@ -92,13 +93,15 @@ export function prefilteredRadiance(sources: SpecularSources, lobe: SpecularLobe
  * P at the texel centres of a size-M cube: the prefiltered cube a GPU can sample bilinearly
  * (design frame). Sampling it between texel centres approximates prefilteredRadiance.
  */
-export function prefilterCube(sources: SpecularSources, lobe: SpecularLobe, size: number): CubeMap {
+export function prefilterCube(sources: SpecularSources, lobe: SpecularLobe, size: number, glossy?: GlossySH): CubeMap {
   const cube = createCubeMap(size);
   const kernel = lobeKernel(lobe);
   const dirs = cubeTexelDirections(size);
   const out = new Float64Array(3);
+  const y = glossy ? new Float64Array(glossy.bands * glossy.bands) : null;
   for (let t = 0; t < 6 * size * size; t++) {
     prefilteredRadiance(sources, kernel, dirs[3 * t], dirs[3 * t + 1], dirs[3 * t + 2], out);
+    if (glossy && y) addGlossy(glossy, dirs[3 * t], dirs[3 * t + 1], dirs[3 * t + 2], out, y); // the SH part's (SpecularLighting.glossy)
     cube.data[3 * t] = out[0];
     cube.data[3 * t + 1] = out[1];
     cube.data[3 * t + 2] = out[2];

@@ -1,0 +1,119 @@
+// Coupled-solve benchmark (src/core/design/coupledSolve.ts): on the Stanford bunny (35,947
+// vertices; Stanford Computer Graphics Laboratory), 3 bands, a highlight painted on the back (a
+// specular drag, brush radius 0.01), then a diffuse stroke dragged across the side while it is
+// there — each move, as the app runs it: both designs' updateLastStroke and one live coupled round
+// (SH step + the lights' live step); then the converged solve the app runs when the stroke ends,
+// and the command line's cold solve. Baseline in the same run: the same drag with the paper's
+// independent solves (the diffuse QP alone per move). Target: a live re-solve under 16 ms at 3
+// bands with a highlight present. The transfer is the exact unshadowed one (cosineLobe.ts): the
+// solve's cost does not depend on how the transfer was made.
+//
+// Run alone: npx tsx bench/coupled.ts
+import { readFileSync } from 'node:fs';
+import { pathToFileURL } from 'node:url';
+import { parseOBJ } from '../src/core/mesh/obj.ts';
+import type { SolverSettings, Stroke, SurfacePoint, Vec3 } from '../src/core/formats/Session.ts';
+import { DiffuseDesign } from '../src/core/design/DiffuseDesign.ts';
+import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
+import { CoupledSolver } from '../src/core/design/coupledSolve.ts';
+import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
+import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
+import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
+import { median, percentile } from './stats.ts';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
+
+const IDENTITY: [number, number, number, number] = [0, 0, 0, 1];
+const BANDS = 3;
+
+/** Surface points along a horizontal line through the front-most vertices facing `eye`. */
+function frontPath(mesh: TriangleMesh, eye: Vec3, from: number[], to: number[], steps: number): SurfacePoint[] {
+  const { positions: p, normals: n, indices } = mesh;
+  const V = p.length / 3;
+  const faceOf = new Int32Array(V).fill(-1), corner = new Int8Array(V);
+  for (let f = 0; f < indices.length / 3; f++) for (let k = 0; k < 3; k++) if (faceOf[indices[3 * f + k]] < 0) { faceOf[indices[3 * f + k]] = f; corner[indices[3 * f + k]] = k; }
+  const path: SurfacePoint[] = [];
+  for (let s = 0; s <= steps; s++) {
+    const x = from[0] + (s / steps) * (to[0] - from[0]), y = from[1] + (s / steps) * (to[1] - from[1]);
+    let best = -1, bestZ = -Infinity;
+    for (let v = 0; v < V; v++) {
+      if (faceOf[v] < 0 || Math.hypot(p[3 * v] - x, p[3 * v + 1] - y) > 0.002) continue;
+      const vx = eye[0] - p[3 * v], vy = eye[1] - p[3 * v + 1], vz = eye[2] - p[3 * v + 2];
+      if (n[3 * v] * vx + n[3 * v + 1] * vy + n[3 * v + 2] * vz <= 0.2 * Math.hypot(vx, vy, vz)) continue;
+      if (p[3 * v + 2] > bestZ) { bestZ = p[3 * v + 2]; best = v; }
+    }
+    if (best < 0) continue;
+    const bary: Vec3 = [0, 0, 0];
+    bary[corner[best]] = 1;
+    path.push({ face: faceOf[best], bary });
+  }
+  return path;
+}
+
+const ms = (x: number) => (x < 10 ? x.toFixed(2) : x.toFixed(1));
+
+export async function coupledBench(log: (line: string) => void): Promise<void> {
+  const start = performance.now();
+  const mesh = parseOBJ(readFileSync(fixturePath('meshes/stanford-bunny.obj'), 'utf8'), 'stanford-bunny.obj');
+  const V = mesh.positions.length / 3, n = BANDS * BANDS;
+  const transfer = new Float32Array(V * n);
+  for (let v = 0; v < V; v++) unshadowedTransfer(BANDS, mesh.normals[3 * v], mesh.normals[3 * v + 1], mesh.normals[3 * v + 2], transfer, v * n);
+  const eye: Vec3 = [-0.017, 0.16, 0.4];
+  const material: SpecularMaterial = { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] };
+  const settings: SolverSettings = { bands: BANDS, nonNegative: true, adaptive: true, coupled: true };
+  const highlight: Stroke = { id: 'sheen', kind: 'specular', color: [2, 2, 2], eye, path: frontPath(mesh, eye, [-0.04, 0.13], [0.01, 0.13], 60), radius: 0.01 };
+  const side = frontPath(mesh, eye, [-0.07, 0.09], [0.03, 0.08], 120);
+  const warm = (points: number): Stroke => ({ id: 'warm', kind: 'diffuse', color: [0.9, 0.55, 0.3], path: side.slice(0, points), radius: 0.01 });
+
+  const fresh = () => {
+    const diffuse = new DiffuseDesign(mesh, transfer, BANDS, [0.8, 0.8, 0.8]);
+    const specular = new SpecularDesign(mesh, material);
+    diffuse.setStrokes([highlight]);
+    specular.setStrokes([highlight]);
+    return { diffuse, specular };
+  };
+  for (let rep = 0; rep < 2; rep++) {
+    const { diffuse, specular } = fresh();
+    const solver = new CoupledSolver();
+    solver.solve(diffuse, specular, material, settings, IDENTITY);
+    const coupled: number[] = [];
+    for (let k = 1; k <= side.length; k++) {
+      const t = performance.now();
+      diffuse.updateLastStroke(warm(k));
+      specular.updateLastStroke(warm(k));
+      solver.solve(diffuse, specular, material, settings, IDENTITY, { live: true });
+      coupled.push(performance.now() - t);
+    }
+    const t1 = performance.now();
+    const settled = solver.solve(diffuse, specular, material, settings, IDENTITY);
+    const settleMs = performance.now() - t1;
+    const t2 = performance.now();
+    const cold = fresh();
+    cold.diffuse.setStrokes([highlight, warm(side.length)]);
+    cold.specular.setStrokes([highlight, warm(side.length)]);
+    const cli = new CoupledSolver().solve(cold.diffuse, cold.specular, material, settings, IDENTITY, { warmStart: false });
+    const cliMs = performance.now() - t2;
+
+    // Baseline: the paper's independent solves, the diffuse QP alone per move.
+    const baseline = fresh();
+    baseline.specular.solve(IDENTITY);
+    const independent: number[] = [];
+    for (let k = 1; k <= side.length; k++) {
+      const t = performance.now();
+      baseline.diffuse.updateLastStroke(warm(k));
+      baseline.diffuse.solve(settings, IDENTITY);
+      independent.push(performance.now() - t);
+    }
+    if (rep === 0) continue; // the first pass compiles
+    log(`bunny: ${V} vertices, ${BANDS} bands; a highlight of ${specular.paintedVertexCount} painted vertices (${settled.specular.lightCount} lights), then a diffuse drag of ${side.length} moves painting ${diffuse.paintedVertexCount} vertices`);
+    log(`live coupled round per move: median ${ms(median(coupled))} ms, p95 ${ms(percentile(coupled, 0.95))} ms, max ${ms(Math.max(...coupled))} ms ` +
+      `(independent solves, the diffuse QP alone: median ${ms(median(independent))} ms, p95 ${ms(percentile(independent, 0.95))} ms; ${(median(coupled) / median(independent)).toFixed(1)}×)`);
+    log(`converged solve at the stroke's end: ${ms(settleMs)} ms, ${settled.rounds} rounds, E ${settled.objective.toPrecision(6)}; the command line's cold solve: ${ms(cliMs)} ms, ${cli.rounds} rounds, E ${cli.objective.toPrecision(6)}`);
+    const p95 = percentile(coupled, 0.95);
+    log(`target: a live re-solve < 16 ms at 3 bands with a highlight present: p95 ${ms(p95)} ms (${p95 < 16 ? 'MET' : 'NOT MET'})`);
+  }
+  log(`(coupled bench took ${((performance.now() - start) / 1000).toFixed(1)} s)`);
+}
+
+if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) {
+  await coupledBench((line) => console.log(line));
+}
