@@ -12,42 +12,18 @@
 import { readFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
-import type { SolverSettings, Stroke, SurfacePoint, Vec3 } from '../src/core/formats/Session.ts';
+import type { SolverSettings, Stroke, Vec3 } from '../src/core/formats/Session.ts';
 import { DiffuseDesign } from '../src/core/design/DiffuseDesign.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { CoupledSolver } from '../src/core/design/coupledSolve.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
 import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
-import type { TriangleMesh } from '../src/core/mesh/TriangleMesh.ts';
 import { median, percentile } from './stats.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
+import { frontPath } from './frontPath.ts';
 
 const IDENTITY: [number, number, number, number] = [0, 0, 0, 1];
 const BANDS = 3;
-
-/** Surface points along a horizontal line through the front-most vertices facing `eye`. */
-function frontPath(mesh: TriangleMesh, eye: Vec3, from: number[], to: number[], steps: number): SurfacePoint[] {
-  const { positions: p, normals: n, indices } = mesh;
-  const V = p.length / 3;
-  const faceOf = new Int32Array(V).fill(-1), corner = new Int8Array(V);
-  for (let f = 0; f < indices.length / 3; f++) for (let k = 0; k < 3; k++) if (faceOf[indices[3 * f + k]] < 0) { faceOf[indices[3 * f + k]] = f; corner[indices[3 * f + k]] = k; }
-  const path: SurfacePoint[] = [];
-  for (let s = 0; s <= steps; s++) {
-    const x = from[0] + (s / steps) * (to[0] - from[0]), y = from[1] + (s / steps) * (to[1] - from[1]);
-    let best = -1, bestZ = -Infinity;
-    for (let v = 0; v < V; v++) {
-      if (faceOf[v] < 0 || Math.hypot(p[3 * v] - x, p[3 * v + 1] - y) > 0.002) continue;
-      const vx = eye[0] - p[3 * v], vy = eye[1] - p[3 * v + 1], vz = eye[2] - p[3 * v + 2];
-      if (n[3 * v] * vx + n[3 * v + 1] * vy + n[3 * v + 2] * vz <= 0.2 * Math.hypot(vx, vy, vz)) continue;
-      if (p[3 * v + 2] > bestZ) { bestZ = p[3 * v + 2]; best = v; }
-    }
-    if (best < 0) continue;
-    const bary: Vec3 = [0, 0, 0];
-    bary[corner[best]] = 1;
-    path.push({ face: faceOf[best], bary });
-  }
-  return path;
-}
 
 const ms = (x: number) => (x < 10 ? x.toFixed(2) : x.toFixed(1));
 

@@ -96,15 +96,19 @@ describe('one environment for the diffuse and the specular brush', () => {
     const environment = decodeRGBE(await read('environment.hdr'));
     const sh = decodeRGBE(await read('diffuse.hdr')), lights = decodeRGBE(await read('specular.hdr'));
     let sumWorst = 0, lightPeak = 0, mean = 0;
-    for (let k = 0; k < environment.data.length; k++) {
-      sumWorst = Math.max(sumWorst, Math.abs(environment.data[k] - sh.data[k] - lights.data[k]) / Math.max(environment.data[k], sh.data[k] + lights.data[k], 1e-9));
-      lightPeak = Math.max(lightPeak, lights.data[k]);
-      mean += environment.data[k] / environment.data.length;
+    for (let p = 0; p < environment.data.length; p += 3) {
+      // RGBE keeps each channel to 1/256 of its pixel's brightest one.
+      const peak = Math.max(...[0, 1, 2].map((c) => Math.max(environment.data[p + c], sh.data[p + c] + lights.data[p + c])), 1e-9);
+      for (let c = 0; c < 3; c++) {
+        sumWorst = Math.max(sumWorst, Math.abs(environment.data[p + c] - sh.data[p + c] - lights.data[p + c]) / peak);
+        lightPeak = Math.max(lightPeak, lights.data[p + c]);
+        mean += environment.data[p + c] / environment.data.length;
+      }
     }
     expect(lightPeak).toBeGreaterThan(10 * mean); // the highlight's lights are in the map
     // Each file rounds on its own (RGBE: 1/256 of a pixel's brightest channel), and where the SH
     // part dips a hair below 0 between its constraint directions diffuse.hdr holds 0 there.
-    expect(sumWorst).toBeLessThan(0.05);
+    expect(sumWorst).toBeLessThan(0.02);
     // lighting.json: the SH of all of the environment's light (what an SH-lit engine should use).
     const lighting = JSON.parse((await read('lighting.json')).toString('utf8')) as { bands: number; coefficients: number[][] };
     const projected = projectLatLong(environment.data, environment.width, environment.height, lighting.bands);

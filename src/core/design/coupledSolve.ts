@@ -126,7 +126,7 @@ export class CoupledSolver {
     }
     this.sh = c;
 
-    const shPart: DesignLighting = fixedSH ? defaultLighting() : { bands, coefficients: c.slice() };
+    const shPart: DesignLighting = { bands, coefficients: c.slice() };
     const total = c.slice();
     const w = specular.intensities();
     for (let p = 0; p < projections.length / n; p++) {
