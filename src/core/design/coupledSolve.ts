@@ -243,24 +243,29 @@ export class CoupledSolver {
     const GtG = new Float64Array(nc * nc);
     addOuterProducts(GtG, restrict(G, count, n, nc), count, nc, 1);
     const GtA = new Float64Array(nc * k), AtA = new Float64Array(k * k), HdPt = new Float64Array(nc * k), PHdPt = new Float64Array(k * k);
+    // H_d P_j for each lit light (n values each).
+    const HdP = new Float64Array(k * n);
     for (let j = 0; j < k; j++) {
-      const a = columns[j], pj = lit[j] * n;
-      for (let i = 0; i < nc; i++) {
-        let s = 0, h = 0;
-        for (let q = 0; q < count; q++) s += G[q * n + i] * a[q];
+      const pj = lit[j] * n;
+      for (let i = 0; i < n; i++) {
+        let h = 0;
         for (let l = 0; l < n; l++) h += ne.H[i * n + l] * projections[pj + l];
+        HdP[j * n + i] = h;
+      }
+    }
+    for (let j = 0; j < k; j++) {
+      const a = columns[j];
+      for (let i = 0; i < nc; i++) {
+        let s = 0;
+        for (let q = 0; q < count; q++) s += G[q * n + i] * a[q];
         GtA[i * k + j] = s;
-        HdPt[i * k + j] = h;
+        HdPt[i * k + j] = HdP[j * n + i];
       }
       for (let m = 0; m <= j; m++) {
         const b = columns[m], pm = lit[m] * n;
         let s = 0, h = 0;
         for (let q = 0; q < count; q++) s += a[q] * b[q];
-        for (let i = 0; i < n; i++) {
-          let hi = 0;
-          for (let l = 0; l < n; l++) hi += ne.H[i * n + l] * projections[pj + l];
-          h += projections[pm + i] * hi;
-        }
+        for (let i = 0; i < n; i++) h += projections[pm + i] * HdP[j * n + i];
         AtA[j * k + m] = AtA[m * k + j] = s;
         PHdPt[j * k + m] = PHdPt[m * k + j] = h;
       }
