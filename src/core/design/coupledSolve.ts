@@ -31,7 +31,7 @@ import type { DesignLighting } from './DesignLighting.ts';
 import type { DiffuseDesign } from './DiffuseDesign.ts';
 import { defaultLighting } from './shading.ts';
 import { isIdentityRotation, rotateLighting } from './lightingRotation.ts';
-import type { SpecularDesign, SpecularCells, SpecularCoupling } from '../specular/SpecularDesign.ts';
+import type { SpecularDesign, SpecularCells, SpecularCellSystem, SpecularCoupling } from '../specular/SpecularDesign.ts';
 import type { SpecularLighting } from '../specular/SpecularLighting.ts';
 import { lobeKernel } from '../specular/specularLobe.ts';
 import { lobeBandFactors, lobeViewOfSH } from '../specular/lobeBandFactors.ts';
@@ -72,6 +72,28 @@ export interface CoupledSolveOptions {
   maxRounds?: number;
 }
 
+/** The problem's fixed parts for one solve: the diffuse normal equations and the material. */
+interface Problem {
+  ne: NormalEquations;
+  /** bands² of the equations. */
+  n: number;
+  bands: number;
+  /** K̂ₗ of the lobe (lobeBandFactors). */
+  factors: Float64Array;
+  albedo: readonly number[];
+  ks: readonly number[];
+  settings: SolverSettings;
+}
+
+/** The lights as the design last solved them: its units' system, intensities and SH projections. */
+interface LightState {
+  system: SpecularCellSystem;
+  /** RGB intensities, canonical order. */
+  w: Float64Array;
+  /** units.count × n (SpecularDesign.lightProjections). */
+  projections: Float64Array;
+}
+
 export class CoupledSolver {
   private readonly shSolvers = [new LightingSolver(), new LightingSolver(), new LightingSolver()];
   /** The last SH part, design frame, coefficient-major RGB at `n` coefficients. */
@@ -83,8 +105,7 @@ export class CoupledSolver {
     const warm = live || (options.warmStart ?? true);
     const ne = diffuse.normalEquations(settings);
     const n = ne.n, bands = Math.round(Math.sqrt(n));
-    const albedo = diffuse.surfaceAlbedo, ks = material.specular;
-    const factors = lobeBandFactors(lobeKernel(material), bands);
+    const problem: Problem = { ne, n, bands, factors: lobeBandFactors(lobeKernel(material), bands), albedo: diffuse.surfaceAlbedo, ks: material.specular, settings };
     const fixedSH = ne.rows === 0;
     let c = warm && this.sh?.length === 3 * n ? this.sh : null;
     if (fixedSH || !c) c = fixedSH ? padded(defaultLighting(), n) : new Float64Array(3 * n);
@@ -92,14 +113,14 @@ export class CoupledSolver {
 
     // A factor F Fᵀ = H_d of the diffuse rows, for their low-rank term in the lights' problem.
     const F = fixedSH ? null : gramFactor(ne.H, n);
-    // The units and lights as the design last solved them (the SH step's view of the lights); the
-    // light step refreshes them.
-    let units = specular.units();
+    // The lights as the design last solved them (the first SH step's view of them); each light
+    // step makes them anew, its units' projections taken when it asks for the coupling.
     let projections = specular.lightProjections(bands);
+    const snapshot = (): LightState => ({ system: specular.cellSystem(), w: specular.intensities(), projections });
+    let lights = snapshot();
     const couple = (cells: SpecularCells): SpecularCoupling => {
-      units = cells;
       projections = specular.lightProjections(bands);
-      return this.coupling(cells, projections, c!, factors, bands, ne, F, albedo, ks);
+      return this.coupling(problem, cells, projections, c!, F);
     };
 
     // Rounds of an SH step then a light step. From nothing (warmStart false) the first round is the
@@ -110,14 +131,11 @@ export class CoupledSolver {
     while (rounds < maxRounds) {
       // Past the first BLOCK_ROUNDS, the SH step is the joint QP over the SH part and the lit
       // lights (jointStep), which the light step then confirms or corrects (lights entering).
-      if (!fixedSH && (warm || rounds > 0)) {
-        c = !live && rounds >= BLOCK_ROUNDS
-          ? this.jointStep(ne, specular, projections, units, factors, bands, albedo, ks, settings)
-          : this.shStep(ne, specular, projections, units, factors, bands, albedo, ks, settings);
-      }
+      if (!fixedSH && (warm || rounds > 0)) c = !live && rounds >= BLOCK_ROUNDS ? this.jointStep(problem, lights, specular) : this.shStep(problem, lights);
       lighting = specular.solve(rotation, { live, warmStart: warm || rounds > 0, couple });
+      lights = snapshot();
       rounds++;
-      const next = this.objective(ne, c, specular, projections, units, factors, bands, albedo, ks);
+      const next = this.objective(problem, c, lights);
       const drop = objective - next;
       objective = next;
       if (rounds === 1) first = next;
@@ -127,15 +145,12 @@ export class CoupledSolver {
     this.sh = c;
 
     const shPart: DesignLighting = { bands, coefficients: c.slice() };
-    const total = c.slice();
-    const w = specular.intensities();
-    for (let p = 0; p < projections.length / n; p++) {
-      for (let i = 0; i < n; i++) for (let ch = 0; ch < 3; ch++) total[3 * i + ch] += projections[p * n + i] * w[3 * p + ch];
-    }
+    const total = lightsProjection(lights, n);
+    for (let k = 0; k < 3 * n; k++) total[k] += c[k];
     const turn = (l: DesignLighting) => (isIdentityRotation(rotation) ? l : rotateLighting(l, rotation));
     // The highlight sees the SH part too: its lobe view, K̂ₗ cᵢ, rides with the lights (design frame).
     const glossy = new Float64Array(3 * n);
-    for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) for (let ch = 0; ch < 3; ch++) glossy[3 * i + ch] = factors[l] * c[3 * i + ch];
+    for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) for (let ch = 0; ch < 3; ch++) glossy[3 * i + ch] = problem.factors[l] * c[3 * i + ch];
     const specularLighting: SpecularLighting = { ...lighting!, glossy: { bands, coefficients: glossy } };
     return { sh: turn(shPart), diffuse: turn({ bands, coefficients: total }), specular: specularLighting, rounds, converged, objective };
   }
@@ -147,9 +162,8 @@ export class CoupledSolver {
   }
 
   /** What the SH part c adds to the lights' problem (SpecularDesign's coupling). */
-  private coupling(cells: SpecularCells, projections: Float64Array, c: Float64Array, factors: Float64Array, bands: number,
-    ne: NormalEquations, F: Float64Array | null, albedo: readonly number[], ks: readonly number[]): SpecularCoupling {
-    const n = ne.n, count = cells.count;
+  private coupling(problem: Problem, cells: SpecularCells, projections: Float64Array, c: Float64Array, F: Float64Array | null): SpecularCoupling {
+    const { ne, n, bands, factors, albedo, ks } = problem, count = cells.count;
     const given = new Float64Array(3 * count);
     lobeViewOfSH(factors, c, bands, cells.directions, count, given);
     const gram: SpecularCoupling['gram'] = [null, null, null];
@@ -186,16 +200,11 @@ export class CoupledSolver {
   }
 
   /** The SH part minimising E with the lights held: per channel, the diffuse rows plus the units' rows. */
-  private shStep(ne: NormalEquations, specular: SpecularDesign, projections: Float64Array, units: SpecularCells, factors: Float64Array,
-    bands: number, albedo: readonly number[], ks: readonly number[], settings: SolverSettings): Float64Array {
-    const n = ne.n, count = units.count;
-    const system = specular.cellSystem();
-    const w = specular.intensities();
-    const rows = unitRows(units, factors, bands, n);
-    // The band count: as the uncoupled solve adapts it, on all the rows the SH part answers to.
-    const combined = ne.H.slice();
-    addOuterProducts(combined, rows, count, n, 1);
-    const used = settings.adaptive ? adaptiveBands(numericalRank(combined, n), bands) : bands;
+  private shStep(problem: Problem, lights: LightState): Float64Array {
+    const { ne, n, albedo, ks, settings } = problem, { system } = lights, count = system.count;
+    const rows = unitRows(system, problem.factors, problem.bands, n);
+    const used = bandsToUse(problem, rows, count);
+    const lightsSH = lightsProjection(lights, n);
     const c = new Float64Array(3 * n);
     for (let ch = 0; ch < 3; ch++) {
       const a2 = albedo[ch] * albedo[ch], k2 = ks[ch] * ks[ch];
@@ -203,11 +212,9 @@ export class CoupledSolver {
       for (let k = 0; k < n * n; k++) channel.H[k] = a2 * ne.H[k];
       addOuterProducts(channel.H, rows, count, n, k2);
       // Diffuse: α² (rhs_d − H_d P w); units: κ² Σ_p row_p (b_p − (A w)_p).
-      const lightsSH = new Float64Array(n);
-      for (let p = 0; p < count; p++) for (let i = 0; i < n; i++) lightsSH[i] += projections[p * n + i] * w[3 * p + ch];
       for (let i = 0; i < n; i++) {
         let v = ne.rhs[ch * n + i];
-        for (let j = 0; j < n; j++) v -= ne.H[i * n + j] * lightsSH[j];
+        for (let j = 0; j < n; j++) v -= ne.H[i * n + j] * lightsSH[3 * j + ch];
         let u = 0;
         for (let p = 0; p < count; p++) u += rows[p * n + i] * (system.targets[3 * p + ch] - system.lit[3 * p + ch]);
         channel.rhs[ch * n + i] = a2 * v + k2 * u;
@@ -227,17 +234,13 @@ export class CoupledSolver {
    * (G the units' SH rows, A the lights' columns, P their SH projections). Sets the lights'
    * intensities to its answer and returns the SH part.
    */
-  private jointStep(ne: NormalEquations, specular: SpecularDesign, projections: Float64Array, units: SpecularCells, factors: Float64Array,
-    bands: number, albedo: readonly number[], ks: readonly number[], settings: SolverSettings): Float64Array {
-    const n = ne.n, count = units.count;
-    const system = specular.cellSystem(), w0 = specular.intensities();
+  private jointStep(problem: Problem, lights: LightState, specular: SpecularDesign): Float64Array {
+    const { ne, n, albedo, ks } = problem, { system, w: w0, projections } = lights, count = system.count;
     const lit: number[] = [];
     for (let p = 0; p < count; p++) if (w0[3 * p] > 0 || w0[3 * p + 1] > 0 || w0[3 * p + 2] > 0) lit.push(p);
     const columns = lit.map((p) => specular.lightColumn(p));
-    const G = unitRows(units, factors, bands, n);
-    const combined = ne.H.slice();
-    addOuterProducts(combined, G, count, n, 1);
-    const used = settings.adaptive ? adaptiveBands(numericalRank(combined, n), bands) : bands;
+    const G = unitRows(system, problem.factors, problem.bands, n);
+    const used = bandsToUse(problem, G, count);
     const nc = used * used, k = lit.length;
     // Channel-free blocks: GᵀG, GᵀA, AᵀA, H_d Pᵀ, P H_d Pᵀ.
     const GtG = new Float64Array(nc * nc);
@@ -299,36 +302,51 @@ export class CoupledSolver {
   }
 
   /** E(c, w) for the lights as last solved, all channels. */
-  private objective(ne: NormalEquations, c: Float64Array, specular: SpecularDesign, projections: Float64Array, units: SpecularCells,
-    factors: Float64Array, bands: number, albedo: readonly number[], ks: readonly number[]): number {
-    const n = ne.n, count = units.count;
-    const system = specular.cellSystem(), w = specular.intensities();
+  private objective(problem: Problem, c: Float64Array, lights: LightState): number {
+    const { ne, n, albedo, ks } = problem, { system } = lights, count = system.count;
     const given = new Float64Array(3 * count);
-    lobeViewOfSH(factors, c, bands, units.directions, count, given);
+    lobeViewOfSH(problem.factors, c, problem.bands, system.directions, count, given);
+    const x = lightsProjection(lights, n);
+    for (let k = 0; k < 3 * n; k++) x[k] += c[k];
     let total = 0;
     for (let ch = 0; ch < 3; ch++) {
       if (ne.rows > 0) {
-        const x = new Float64Array(n);
-        for (let i = 0; i < n; i++) x[i] = c[3 * i + ch];
-        for (let p = 0; p < count; p++) for (let i = 0; i < n; i++) x[i] += projections[p * n + i] * w[3 * p + ch];
         let quadratic = 0, linear = 0;
         for (let i = 0; i < n; i++) {
           let hx = 0;
-          for (let j = 0; j < n; j++) hx += ne.H[i * n + j] * x[j];
-          quadratic += x[i] * hx;
-          linear += x[i] * ne.rhs[ch * n + i];
+          for (let j = 0; j < n; j++) hx += ne.H[i * n + j] * x[3 * j + ch];
+          quadratic += x[3 * i + ch] * hx;
+          linear += x[3 * i + ch] * ne.rhs[ch * n + i];
         }
         total += albedo[ch] * albedo[ch] * Math.max(0, quadratic - 2 * linear + ne.bb[ch]);
       }
       if (ks[ch] > 0) {
         for (let p = 0; p < count; p++) {
-          const r = system.lit[3 * p + ch] + units.roots[p] * given[3 * p + ch] - system.targets[3 * p + ch];
+          const r = system.lit[3 * p + ch] + system.roots[p] * given[3 * p + ch] - system.targets[3 * p + ch];
           total += ks[ch] * ks[ch] * r * r;
         }
       }
     }
     return total;
   }
+}
+
+/** The lights' SH projection Σ_p P_p w_p, coefficient-major RGB at n coefficients. */
+function lightsProjection(lights: LightState, n: number): Float64Array {
+  const { projections, w } = lights, out = new Float64Array(3 * n);
+  for (let p = 0; p < projections.length / n; p++) {
+    for (let i = 0; i < n; i++) for (let ch = 0; ch < 3; ch++) out[3 * i + ch] += projections[p * n + i] * w[3 * p + ch];
+  }
+  return out;
+}
+
+/** The SH part's band count: as the uncoupled solve adapts it, on all the rows it answers to. */
+function bandsToUse(problem: Problem, unitRowsOf: Float64Array, count: number): number {
+  const { ne, n, bands, settings } = problem;
+  if (!settings.adaptive) return bands;
+  const combined = ne.H.slice();
+  addOuterProducts(combined, unitRowsOf, count, n, 1);
+  return adaptiveBands(numericalRank(combined, n), bands);
 }
 
 /** Each unit's SH row √W_p Ĝ_p, Ĝ_p,i = K̂_l(i) Y_i(ρ̄_p): units.count × n. */

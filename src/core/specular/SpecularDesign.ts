@@ -320,15 +320,13 @@ export class SpecularDesign {
     const block = live ? this.liveBlock(targets) : null;
     this.touched = [];
     this.solvedTargets = targets;
-    const coupling = options.couple?.(this.units());
-    this.coupling = coupling ?? null;
+    const cells = options.couple ? this.units() : null;
+    const coupling = cells ? options.couple!(cells) : null;
+    this.coupling = coupling;
     let offsetTargets = targets;
-    if (coupling) {
+    if (cells && coupling) {
       offsetTargets = targets.slice();
-      for (let p = 0; p < n; p++) {
-        const root = Math.sqrt(this.cellWeight[this.order[p]]);
-        for (let c = 0; c < 3; c++) offsetTargets[3 * p + c] -= root * coupling.given[3 * p + c];
-      }
+      for (let p = 0; p < n; p++) for (let c = 0; c < 3; c++) offsetTargets[3 * p + c] -= cells.roots[p] * coupling.given[3 * p + c];
     }
     const ks = this.material.specular;
     const solution = new Float64Array(3 * n);

@@ -3,7 +3,8 @@
 //   v = (e − x)/|e − x|,  μ = n·v,  S = 0 if μ ≤ 0,
 //   r = 2μ n − v (reflect(−v, n)),  r_d = R⁻¹ r (R the session rotation: the shown lighting is
 //   L′(ω) = L(R⁻¹ω), so the design-frame cube is read along R⁻¹ r),
-//   S = k_s ⊙ g(μ) ⊙ Σ_u K(r_d · d_u) E_u   (the source list of specularSources.ts).
+//   S = k_s ⊙ g(μ) ⊙ Σ_u K(r_d · d_u) E_u   (the source list of specularSources.ts),
+// plus, for a coupled design, the lobe's view of its SH part (SpecularLighting.glossy).
 // Environment lighting has no visibility term here (as in real-time cube-map shading).
 
 import type { Quaternion, Vec3 } from '../formats/Session.ts';
@@ -83,7 +84,8 @@ export function specularRadianceTowardEye(mesh: TriangleMesh, cube: CubeMap, mat
 }
 
 /**
- * V·3 highlight towards `eye` from an SH light (coefficient-major RGB, the frame the viewer sees):
+ * V·3 highlight towards `eye` from an SH light given as lighting.json has it (coefficient-major RGB,
+ * the frame the viewer sees; tests check `shade` against it):
  * S = k_s ⊙ g(μ) ⊙ Σᵢ K̂_{l(i)} cᵢ Yᵢ(r) — the lobe's view of it by Funk–Hecke (lobeBandFactors.ts),
  * the SH part of a coupled design's environment seen in its highlights.
  */
