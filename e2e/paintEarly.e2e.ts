@@ -12,8 +12,10 @@ import {
   screenshot, solveCount, statusText, viewportGrid, waitForComputedTransfer, waitForSolves, watchErrors, type RGB,
 } from './harness.ts';
 
-// Enough samples that the transfer takes seconds here (7,350 and 8,394 vertices on two cores).
-const SLOW_SAMPLES = 2048;
+// Enough samples that the transfer takes seconds here (7,350 and 8,394 vertices on two cores), so
+// that a stroke is painted and solved before it comes even when the machine is fast (at 2,048 the
+// bust's transfer once came first).
+const SLOW_SAMPLES = 4096;
 const ORANGE: RGB = [255, 128, 0];
 
 let browser: Browser;

@@ -1,11 +1,11 @@
-// Brings the viewport in line with a design state: the model on screen, its transfer (fetched or
-// computed, with progress), the DiffuseDesign that turns strokes into lighting, and the lighting
-// in every view (model, corner sphere, panorama). Painting never waits for the transfer (paper §3:
-// "the user can immediately start painting"): while a model's transfer is being computed, the
-// design runs on a preview transfer — the model's previous transfer when it has one, else the
-// exact unshadowed transfer (cosineLobe.ts) — and is rebuilt, strokes and all, on the computed one
-// when it arrives. Hidden strokes (strokeUi.ts) are left out of the design; the selected stroke is
-// outlined on the surface.
+// Brings what is shown in line with a design state: the model on screen, its transfer (fetched or
+// computed by TransferLoader, with progress), the DiffuseDesign that turns strokes into lighting,
+// and the lighting in the viewport (DesignDisplay) and, through events, the panels. Painting never
+// waits for the transfer (paper §3: "the user can immediately start painting"): while a model's
+// transfer is being computed, the design runs on a preview transfer — the model's previous
+// transfer when it has one, else the exact unshadowed transfer (cosineLobe.ts) — and is rebuilt,
+// strokes and all, on the computed one when it arrives. Hidden strokes (strokeUi.ts) are left out
+// of the design; the selected stroke is outlined on the surface.
 //
 // The lighting is kept twice: `frameLighting`, the solve's C in the design's own frame, and
 // `lighting`, C turned by the session rotation, which is what every view shows and Export writes.
@@ -24,9 +24,9 @@
 // The engine says what happened as events (DesignEngineEvents, `on`); ui/engineMessages.ts puts
 // them into the status bar's words.
 
+import { Emitter } from './Emitter.ts';
 import type { Session, Stroke } from '../core/formats/Session.ts';
 import type { Quaternion, SurfacePoint } from '../core/math/geometry.ts';
-import type { TransferOptions } from '../core/prt/transferOptions.ts';
 import type { DesignLighting } from '../core/design/DesignLighting.ts';
 import { DiffuseDesign } from '../core/design/DiffuseDesign.ts';
 import { defaultLighting } from '../core/design/shading.ts';
@@ -34,8 +34,10 @@ import { rotateLighting } from '../core/design/lightingRotation.ts';
 import { IDENTITY_QUATERNION, isIdentityQuaternion } from '../core/rotation/quaternion.ts';
 import { unshadowedTransfer } from '../core/sh/cosineLobe.ts';
 import type { ModelView, Viewport } from '../render/Viewport.ts';
-import { transferCovers, transferOptionsOf, type DesignState, type LoadedModel } from './DesignState.ts';
+import { transferOptionsOf, type DesignState } from './DesignState.ts';
 import type { TransferService } from './TransferService.ts';
+import { DesignDisplay } from './DesignDisplay.ts';
+import { TransferLoader, serves, type TransferEvent, type TransferFor } from './TransferLoader.ts';
 import { strokeIndexAt } from './strokePicking.ts';
 import { visibleStrokes } from './strokeUi.ts';
 import type { RotationSource } from '../core/rotation/RotationDrag.ts';
@@ -43,15 +45,6 @@ import { SpecularEngine, mergeTargets, type CoupledSolveReport, type SpecularSol
 import { CoupledSolver } from '../core/design/coupledSolve.ts';
 import { isCoupled } from '../core/formats/Session.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
-
-/** The transfer's lifecycle, as the engine reports it. */
-export type TransferEvent =
-  | { phase: 'computing'; model: string; samples: number; shadows: boolean; cancel: () => void }
-  | { phase: 'progress'; fraction: number }
-  | { phase: 'ready'; source: 'computed' | 'cache' | 'memory'; seconds: number }
-  | { phase: 'cancelled'; preview: boolean }
-  | { phase: 'failed'; message: string }
-  | { phase: 'ended' };
 
 /** A step that failed: the transfer has its own event; these are the rest. */
 export type EngineFailure = { step: 'solve' | 'specular solve' | 'material' | 'preview transfer'; message: string };
@@ -92,7 +85,7 @@ const BOTH: SolveParts = { diffuse: true, specular: true };
  */
 const PREVIEW_BANDS = 3;
 
-export class DesignEngine extends EventTarget {
+export class DesignEngine extends Emitter<DesignEngineEvents> {
   /** The state on screen (its transfer may still be on its way). */
   state: DesignState | null = null;
   /** What is shown: frameLighting turned by the rotation. */
@@ -117,29 +110,29 @@ export class DesignEngine extends EventTarget {
   private liveSpecular: string | null = null;
   /** The state shown is a live preview (a stroke dragged or recoloured): prefiltered coarsely too. */
   private livePreview = false;
-  view: ModelView | null = null;
   private design: DiffuseDesign | null = null;
   /** The strokes the design holds, in its order: the state's visible strokes, then a live one. */
   private visible: Stroke[] = [];
   /** Id of the stroke outlined as selected, or null. */
   private selected: string | null = null;
-  private transfer: { model: LoadedModel; options: TransferOptions } | null = null;
   /** The transfer the design was built on (null: the unshadowed preview). */
-  private designTransfer: { model: LoadedModel; options: TransferOptions } | null = null;
-  private pending: { model: LoadedModel; options: TransferOptions; abort: AbortController; done: Promise<void> } | null = null;
-  constructor(
-    private readonly viewport: Viewport,
-    private readonly transfers: TransferService,
-  ) {
+  private designTransfer: TransferFor | null = null;
+  private readonly transfers: TransferLoader;
+  private readonly display: DesignDisplay;
+
+  constructor(viewport: Viewport, service: TransferService) {
     super();
+    this.display = new DesignDisplay(viewport);
+    this.transfers = new TransferLoader(service, (transfer, computed) => this.transferArrived(transfer, computed), () => this.design !== null);
+    this.transfers.on('transfer', (event) => {
+      this.emit('transfer', event);
+      if (event.phase === 'ready') this.solve();
+    });
   }
 
-  on<K extends keyof DesignEngineEvents>(type: K, listener: (detail: DesignEngineEvents[K]) => void): void {
-    this.addEventListener(type, (event) => listener((event as CustomEvent<DesignEngineEvents[K]>).detail));
-  }
-
-  private emit<K extends keyof DesignEngineEvents>(type: K, detail: DesignEngineEvents[K]): void {
-    this.dispatchEvent(new CustomEvent(type, { detail }));
+  /** The model on screen (picker, overlay, size), or null before the first. */
+  get view(): ModelView | null {
+    return this.display.view;
   }
 
   get ready(): boolean {
@@ -150,11 +143,11 @@ export class DesignEngine extends EventTarget {
   get previewing(): boolean {
     const { design, designTransfer: built, state } = this;
     if (!design || !state) return false;
-    return !(built && built.model === state.model && transferCovers(built.options, transferOptionsOf(state.session)));
+    return !serves(built, state.model, transferOptionsOf(state.session));
   }
 
   get computing(): boolean {
-    return this.pending !== null;
+    return this.transfers.computing;
   }
 
   /**
@@ -166,14 +159,12 @@ export class DesignEngine extends EventTarget {
     this.state = next;
     this.livePreview = options.live ?? false;
     if (!previous || previous.model !== next.model) {
-      this.view = this.viewport.setModel(next.model.mesh);
-      if (options.frame) this.viewport.frameModel();
+      this.display.showModel(next.model.mesh, options.frame ?? false);
       this.setDesign(null);
-      this.transfer = null;
+      this.transfers.forget();
       this.specularLighting = null;
-      this.viewport.setSpecular(null);
     }
-    this.viewport.material.setAlbedo(next.session.material.albedo);
+    this.display.setAlbedo(next.session.material.albedo);
     let specularRebuilt = false;
     try {
       specularRebuilt = this.specular.configure(next.model.mesh, next.session);
@@ -182,17 +173,12 @@ export class DesignEngine extends EventTarget {
     }
     if (specularRebuilt || !previous || previous.session.strokes !== next.session.strokes) this.specular.setStrokes(visibleStrokes(next.session.strokes));
     const want = transferOptionsOf(next.session);
-    const serves = (t: { model: LoadedModel; options: TransferOptions } | null) => t !== null && t.model === next.model && transferCovers(t.options, want);
-
-    // Unless the transfer on its way serves this state too, fetch the one it needs, and paint on a
-    // preview meanwhile: the previous transfer of this model, else the unshadowed one.
+    // Unless the transfer here or on its way serves this state too, fetch the one it needs, and
+    // paint on a preview meanwhile: the previous transfer of this model, else the unshadowed one.
     let fresh = false;
-    if (!serves(this.transfer) && !(this.pending && serves(this.pending))) {
-      this.pending?.abort.abort();
+    if (!this.transfers.covered(next.model, want)) {
       if (!this.design) fresh = this.startPreview(next, Math.min(want.bands, PREVIEW_BANDS));
-      const abort = new AbortController();
-      const done = this.fetchTransfer(next.model, want, abort);
-      this.pending = { model: next.model, options: want, abort, done };
+      void this.transfers.request(next.model, want);
     }
     if (this.design) {
       this.design.setAlbedo(next.session.material.albedo);
@@ -204,42 +190,23 @@ export class DesignEngine extends EventTarget {
         if (!previous || !onlyRotationDiffers(previous.session, next.session)) this.markStale();
       }
     }
-    return this.pending?.done;
+    return this.transfers.done;
   }
 
-  private async fetchTransfer(model: LoadedModel, want: TransferOptions, abort: AbortController): Promise<void> {
-    const name = model.ref.replace(/^builtin:/, '');
-    this.emit('transfer', { phase: 'computing', model: name, samples: want.samples, shadows: want.shadows, cancel: () => abort.abort() });
-    const started = performance.now();
-    const superseded = () => this.pending?.abort !== abort;
-    try {
-      const { transfer, source } = await this.transfers.get(model.mesh, want, { signal: abort.signal, onProgress: (fraction) => this.emit('transfer', { phase: 'progress', fraction }) });
-      if (superseded()) return;
-      this.pending = null;
-      const state = this.state!; // the latest state: edits made while waiting are included
-      this.transfer = { model, options: want };
-      this.viewport.material.setTransfer(transfer, want.bands, model.mesh.positions.length / 3);
-      const design = new DiffuseDesign(model.mesh, transfer, want.bands, state.session.material.albedo);
-      // The preview design's strokes, a stroke being painted included, carry over.
-      design.setStrokes(this.visible);
-      this.setDesign(design, this.transfer);
-      this.emit('transfer', { phase: 'ready', source, seconds: (performance.now() - started) / 1000 });
-      this.solve();
-    } catch (error) {
-      if (superseded()) return;
-      this.pending = null;
-      if ((error as Error).name === 'AbortError') this.emit('transfer', { phase: 'cancelled', preview: this.design !== null });
-      else this.emit('transfer', { phase: 'failed', message: (error as Error).message });
-    } finally {
-      this.emit('transfer', { phase: 'ended' });
-    }
+  /** The computed transfer: the design is built on it, the strokes so far carried over. */
+  private transferArrived(transfer: Float32Array, computed: TransferFor): void {
+    const { model, options } = computed;
+    const state = this.state!; // the latest state: edits made while waiting are included
+    this.display.setTransfer(transfer, options.bands, model.mesh.positions.length / 3);
+    const design = new DiffuseDesign(model.mesh, transfer, options.bands, state.session.material.albedo);
+    // The preview design's strokes, a stroke being painted included, carry over.
+    design.setStrokes(this.visible);
+    this.setDesign(design, computed);
   }
 
   /** Cancels a running transfer computation; returns whether one was running. */
   cancel(): boolean {
-    if (!this.pending) return false;
-    this.pending.abort.abort();
-    return true;
+    return this.transfers.cancel();
   }
 
   /**
@@ -271,12 +238,12 @@ export class DesignEngine extends EventTarget {
       // A live coupled update ran one round: the finished stroke gets the converged light.
       this.liveSpecular = null;
       if (this.specular.unsettled && !this.stale) this.solve();
-      else if (this.specularLighting) this.viewport.setSpecular(this.specularLighting);
+      else if (this.specularLighting) this.display.showSpecular(this.specularLighting);
     } else if (this.liveSpecular !== null) {
       this.liveSpecular = null;
       // Live updates stop the NNLS early; the finished stroke gets the converged light (and the full prefilter).
       if (this.specular.unsettled && !this.stale) this.solve({ diffuse: false, specular: true });
-      else if (this.specularLighting) this.viewport.setSpecular(this.specularLighting); // full prefilter
+      else if (this.specularLighting) this.display.showSpecular(this.specularLighting); // full prefilter
     }
   }
 
@@ -285,7 +252,6 @@ export class DesignEngine extends EventTarget {
     if (id === this.selected) return;
     this.selected = id;
     this.refreshMarks();
-    this.viewport.requestRender();
   }
 
   /** Id of the (visible) stroke painting the surface at `point`, or null. */
@@ -297,7 +263,7 @@ export class DesignEngine extends EventTarget {
 
   /** How many vertices the selected stroke paints now (0 when hidden, overruled or none). */
   get selectedVertexCount(): number {
-    return this.view?.overlay.selectedVertexCount ?? 0;
+    return this.display.selectedVertexCount;
   }
 
   /** Whether the session solves one environment for both brushes (coupledSolve.ts). */
@@ -337,7 +303,7 @@ export class DesignEngine extends EventTarget {
       }
       if (specular) {
         this.specularLighting = specular.lighting;
-        this.viewport.setSpecular(specular.lighting, { preview: this.liveSpecular !== null || this.livePreview });
+        this.display.showSpecular(specular.lighting, this.liveSpecular !== null || this.livePreview);
       }
     }
     this.stale = false;
@@ -360,7 +326,7 @@ export class DesignEngine extends EventTarget {
     this.frameSH = coupled.sh;
     this.lighting = rotated(this.frameLighting, state.session.rotation);
     this.specularLighting = coupled.specular;
-    this.viewport.setSpecular(coupled.specular, { preview: this.liveSpecular !== null || this.livePreview || live });
+    this.display.showSpecular(coupled.specular, this.liveSpecular !== null || this.livePreview || live);
     this.stale = false;
     this.showLighting();
     this.emit('solved', {
@@ -399,7 +365,7 @@ export class DesignEngine extends EventTarget {
   showRotation(rotation: Quaternion): DesignLighting {
     this.lighting = rotated(this.frameLighting, rotation);
     if (this.specularLighting) this.specularLighting = { ...this.specularLighting, rotation: [...rotation] };
-    this.viewport.setSpecularRotation(rotation);
+    this.display.turnSpecular(rotation);
     this.showLighting();
     this.emit('rotated', this.lighting);
     return this.lighting;
@@ -412,29 +378,28 @@ export class DesignEngine extends EventTarget {
     return {
       mesh: state.model.mesh, transfer: design.transfer, transferBands: design.transferBands, albedo: state.session.material.albedo, lighting: this.frameLighting,
       // The grabbed colour includes the highlight seen from here, so a grabbed highlight follows the cursor too.
-      specular: this.specularLighting, eye: this.viewport.camera.position.toArray(),
+      specular: this.specularLighting, eye: this.display.eye,
     };
   }
 
   /** Pushes the current lighting and painted marks to the viewport. */
   showLighting(): void {
-    const { coefficients, bands } = this.lighting;
-    this.viewport.material.setLighting(coefficients, bands);
-    this.viewport.corner.setLighting(coefficients, bands);
-    this.refreshMarks();
-    this.viewport.requestRender();
+    this.display.showLighting(this.lighting, this.paintTargets(), this.selectedIndex());
   }
 
   private markStale(): void {
     this.stale = true;
     this.refreshMarks();
-    this.viewport.requestRender();
     this.emit('solved', { lighting: this.lighting, paintedVertices: this.design?.paintedVertexCount ?? 0, milliseconds: 0, diffuse: false });
   }
 
   private refreshMarks(): void {
-    const selected = this.selected === null ? -1 : this.visible.findIndex((s) => s.id === this.selected);
-    this.view?.overlay.update(this.paintTargets(), selected);
+    this.display.showMarks(this.paintTargets(), this.selectedIndex());
+  }
+
+  /** The outlined stroke's index in the design, or −1. */
+  private selectedIndex(): number {
+    return this.selected === null ? -1 : this.visible.findIndex((s) => s.id === this.selected);
   }
 
   private setDesignStrokes(strokes: readonly Stroke[]): void {
@@ -443,7 +408,7 @@ export class DesignEngine extends EventTarget {
     this.specular.setStrokes(this.visible);
   }
 
-  private setDesign(design: DiffuseDesign | null, transfer: { model: LoadedModel; options: TransferOptions } | null = null): void {
+  private setDesign(design: DiffuseDesign | null, transfer: TransferFor | null = null): void {
     const was = this.design !== null;
     this.design = design;
     this.designTransfer = design ? transfer : null;
@@ -462,7 +427,7 @@ export class DesignEngine extends EventTarget {
     const { normals } = mesh;
     for (let v = 0; v < count; v++) unshadowedTransfer(bands, normals[3 * v], normals[3 * v + 1], normals[3 * v + 2], transfer, v * n);
     try {
-      this.viewport.material.setTransfer(transfer, bands, count);
+      this.display.setTransfer(transfer, bands, count);
     } catch (error) {
       this.emit('failed', { step: 'preview transfer', message: (error as Error).message });
       return false;

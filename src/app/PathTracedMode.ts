@@ -9,13 +9,14 @@
 // environment when a change said so) is handed to the tracer and it starts over from the camera
 // as it is. The environment
 // is the one Export writes, so the preview is what a path tracer makes of the exported file.
-// Dispatches 'change' when the state or the sample count changes (the readout, Export image), and
-// 'failed' (a CustomEvent with the message) when the tracer cannot run here — the mode is off then.
+// Emits 'change' when the state or the sample count changes (the readout, Export image), and
+// 'failed' (the message) when the tracer cannot run here — the mode is off then.
 
 import type { BufferGeometry } from 'three';
 import type { RGBImage } from '../core/specular/cubeLayouts.ts';
 import type { PathTracerMaterial } from '../render/pathTracerMaterial.ts';
 import { MAX_TRACED_SAMPLES, type Viewport } from '../render/Viewport.ts';
+import { Emitter } from './Emitter.ts';
 
 /** Quiet time after the last change before tracing starts again (a drag's pauses are shorter). */
 export const SETTLE_MS = 400;
@@ -30,7 +31,14 @@ export interface PathTracedSources {
   material(): PathTracerMaterial;
 }
 
-export class PathTracedMode extends EventTarget {
+export interface PathTracedEvents {
+  /** The state or the sample count shown changed. */
+  change: PathTracedState;
+  /** The tracer could not start (the message); the mode is off again. */
+  failed: string;
+}
+
+export class PathTracedMode extends Emitter<PathTracedEvents> {
   private current: PathTracedState = 'off';
   private environmentStale = true;
   private tracedGeometry: BufferGeometry | null = null;
@@ -139,7 +147,7 @@ export class PathTracedMode extends EventTarget {
     } catch (error) {
       this.tracedGeometry = null; // (built again on the next try)
       this.enter('off');
-      this.dispatchEvent(new CustomEvent('failed', { detail: (error as Error).message }));
+      this.emit('failed', (error as Error).message);
       return;
     }
     this.viewport.setTracing(true);
@@ -153,7 +161,7 @@ export class PathTracedMode extends EventTarget {
     const samples = this.samples;
     if (samples !== this.shownSamples) {
       this.shownSamples = samples;
-      this.dispatchEvent(new Event('change'));
+      this.emit('change', this.current);
     }
     if (samples < MAX_TRACED_SAMPLES) requestAnimationFrame(() => this.watchSamples(watch));
   }
@@ -161,7 +169,7 @@ export class PathTracedMode extends EventTarget {
   private enter(state: PathTracedState): void {
     this.current = state;
     this.shownSamples = -1;
-    this.dispatchEvent(new Event('change'));
+    this.emit('change', state);
   }
 
   private clearTimer(): void {

@@ -6,16 +6,21 @@
 //                                          │   └──end(cancel)──▶ idle  (back where it started)
 //                                          └── live rotations shown, not yet in the document
 //
-// A typed rotation is one undo step at once (none while a drag is turning).
+// A typed rotation is one undo step at once (none while a drag is turning). The controller owns
+// its two gestures: Rotate lighting's drag on the surface and the corner sphere's trackball.
 
 import type { Quaternion } from '../core/math/geometry.ts';
 import { IDENTITY_QUATERNION, canonicalRotation, multiplyQuaternions } from '../core/rotation/quaternion.ts';
 import { RotationDrag } from '../core/rotation/RotationDrag.ts';
+import { CornerSphere } from '../render/CornerSphere.ts';
 import type { SurfaceHit } from '../render/SurfacePicker.ts';
+import type { Viewport } from '../render/Viewport.ts';
 import type { DesignEdit } from './DesignDocument.ts';
 import type { DesignEngine } from './DesignEngine.ts';
 import type { DesignState } from './DesignState.ts';
 import { anglesInDegrees, formatDegrees, sameRotation } from './rotationFields.ts';
+import { CornerTrackball } from './tools/CornerTrackball.ts';
+import { RotateLightingTool } from './tools/RotateLightingTool.ts';
 import type { Panel } from './ui/Panel.ts';
 import type { StatusBar } from './ui/StatusBar.ts';
 
@@ -23,9 +28,11 @@ export interface RotationHost {
   readonly status: StatusBar;
   readonly engine: DesignEngine;
   readonly panel: Panel;
+  readonly viewport: Viewport;
   /** The viewport's wrapper: its `turning` and `over-corner` classes set the cursor. */
   readonly viewportWrap: HTMLElement;
   state(): DesignState | null;
+  pick(clientX: number, clientY: number): SurfaceHit | null;
   commit(edit: DesignEdit): Promise<void>;
   /** Another drag (painting, moving a stroke) holds the pointer. */
   busy(): boolean;
@@ -41,7 +48,39 @@ export function describeRotation(q: Quaternion): string {
 export class RotationController {
   private turn: { kind: 'surface' | 'trackball'; start: Quaternion; live: Quaternion; drag: RotationDrag | null } | null = null;
 
-  constructor(private readonly host: RotationHost) {}
+  /** Rotate lighting: the drag on the surface. */
+  readonly tool: RotateLightingTool;
+  /** The corner sphere's trackball. */
+  readonly trackball: CornerTrackball;
+  private readonly host: RotationHost;
+
+  constructor(host: RotationHost) {
+    this.host = host;
+    const { viewport, viewportWrap } = host;
+    this.tool = new RotateLightingTool(viewportWrap, viewport.canvas, {
+      blocker: () => this.blocker(),
+      pick: (x, y) => host.pick(x, y),
+      begin: (hit) => this.beginSurface(hit),
+      moveTo: (hit) => this.moveSurface(hit),
+      end: (keep) => this.end(keep),
+      refused: (reason) => host.status.show(reason === 'blocked' ? this.blocker() ?? '' : 'Press on the model to grab its light (a highlight or a shadow), then drag it.'),
+    });
+    // On the workspace around the viewport: it sees a press on the corner before any tool does.
+    this.trackball = new CornerTrackball(viewportWrap.parentElement ?? viewportWrap, viewport.canvas, {
+      cornerAt: (x, y, anywhere) => {
+        const point = viewport.cornerPoint(x, y, anywhere);
+        return point && CornerSphere.trackballCoordinates(point);
+      },
+      viewRotation: () => {
+        const q = viewport.camera.quaternion;
+        return [q.x, q.y, q.z, q.w];
+      },
+      begin: () => this.beginTrackball(),
+      rotateBy: (delta) => this.turnBy(delta),
+      end: (keep) => this.end(keep),
+      hover: (over) => this.cornerHover(over),
+    });
+  }
 
   get turning(): boolean {
     return this.turn !== null;
@@ -52,8 +91,13 @@ export class RotationController {
     return this.host.engine.ready ? null : 'Rotate lighting needs the light transport: press Solve to compute it.';
   }
 
+  /** Esc: a turn of either gesture goes back where it started; false when none was going on. */
+  cancel(): boolean {
+    return this.tool.cancel() || this.trackball.cancel();
+  }
+
   /** A press on the surface: grabs the colour there; false when it cannot. */
-  beginSurface(hit: SurfaceHit): boolean {
+  private beginSurface(hit: SurfaceHit): boolean {
     const { host } = this;
     const state = host.state();
     const source = host.engine.rotationSource();
@@ -69,11 +113,11 @@ export class RotationController {
   }
 
   /** A press on the corner sphere. */
-  beginTrackball(): boolean {
+  private beginTrackball(): boolean {
     return this.begin('trackball', null);
   }
 
-  moveSurface(hit: SurfaceHit): void {
+  private moveSurface(hit: SurfaceHit): void {
     const drag = this.turn?.drag;
     if (!drag) return;
     try {
@@ -84,12 +128,12 @@ export class RotationController {
   }
 
   /** The trackball turned by `delta` (applied after the rotation so far). */
-  turnBy(delta: Quaternion): void {
+  private turnBy(delta: Quaternion): void {
     if (this.turn) this.showLive(canonicalRotation(multiplyQuaternions(delta, this.turn.live)));
   }
 
   /** Released: one undo step (when it turned at all); cancelled: back to where it started. */
-  end(keep: boolean): void {
+  private end(keep: boolean): void {
     const { host } = this;
     const turn = this.turn;
     if (!turn) return;
@@ -120,7 +164,7 @@ export class RotationController {
   }
 
   /** The pointer went over the corner sphere (or left it). */
-  cornerHover(over: boolean): void {
+  private cornerHover(over: boolean): void {
     const wrap = this.host.viewportWrap;
     wrap.classList.toggle('over-corner', over);
     if (over) {

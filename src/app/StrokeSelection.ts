@@ -2,16 +2,20 @@
 // specular stroke's painting view; while a stroke is selected Brush color and Brush intensity show
 // and recolour it — live while the picker moves, one undo step when it settles — and the list's
 // rename, hide and delete edit it. Deselected, the two inputs are the brush's own preferences.
+// It owns the Select stroke tool: a click selects, a drag moves the stroke (StrokeMoving).
 
 import type { Stroke } from '../core/formats/Session.ts';
 import type { Vec3 } from '../core/math/geometry.ts';
 import { paintingViewOf } from '../core/strokes/paintingView.ts';
+import type { SurfaceHit } from '../render/SurfacePicker.ts';
 import type { Viewport } from '../render/Viewport.ts';
 import { applyEdit, type DesignEdit } from './DesignDocument.ts';
 import type { DesignEngine } from './DesignEngine.ts';
 import type { DesignState } from './DesignState.ts';
 import type { Prefs } from './prefs.ts';
 import { isHidden, recoloured, strokeUi } from './strokeUi.ts';
+import { StrokeMoving } from './StrokeMoving.ts';
+import { SelectStrokeTool } from './tools/SelectStrokeTool.ts';
 import type { EditPhase } from './ui/Panel.ts';
 import type { StatusBar } from './ui/StatusBar.ts';
 import type { StrokeList } from './ui/StrokeList.ts';
@@ -20,19 +24,22 @@ export interface StrokeSelectionHost {
   readonly status: StatusBar;
   readonly engine: DesignEngine;
   readonly viewport: Viewport;
+  /** The viewport's wrapper: its `over-stroke` and `dragging-stroke` classes set the cursor. */
+  readonly viewportWrap: HTMLElement;
   readonly strokeList: StrokeList;
   readonly controls: { brushColor: HTMLInputElement; brushIntensity: HTMLInputElement; brushTarget: HTMLElement };
   prefs(): Prefs;
   setPref<K extends keyof Prefs>(key: K, value: Prefs[K]): void;
   state(): DesignState | null;
+  pick(clientX: number, clientY: number): SurfaceHit | null;
+  /** The pointer is over the corner sphere (no stroke is under it, then). */
+  overCorner(): boolean;
   /** The live state on screen that is not in the document (a recolour being dragged), if any. */
   preview(): DesignState | null;
   showPreview(state: DesignState): void;
   commit(edit: DesignEdit): Promise<void>;
   /** Picks up the Select stroke tool (a stroke selected in the list comes with it). */
   selectTool(): void;
-  /** A stroke is being dragged over the surface. */
-  dragging(): boolean;
 }
 
 const sameStroke = (a: Stroke, b: Stroke) => JSON.stringify(a) === JSON.stringify(b);
@@ -41,7 +48,28 @@ export class StrokeSelection {
   /** Id of the selected stroke, or null. */
   selected: string | null = null;
 
-  constructor(private readonly host: StrokeSelectionHost) {}
+  /** Select stroke: click to select, drag to move. */
+  readonly tool: SelectStrokeTool;
+  private readonly host: StrokeSelectionHost;
+
+  constructor(host: StrokeSelectionHost) {
+    this.host = host;
+    const moving = new StrokeMoving(host);
+    this.tool = new SelectStrokeTool(host.viewportWrap, host.viewport.canvas, {
+      pick: (x, y) => host.pick(x, y),
+      strokeAt: (hit) => host.engine.strokeAt(hit.point),
+      select: (id) => this.select(id),
+      dragStart: (id, press) => moving.start(id, press),
+      dragMove: (x, y) => moving.moveTo(x, y),
+      dragEnd: (keep) => moving.end(keep),
+      hover: (over) => host.viewportWrap.classList.toggle('over-stroke', over && !host.overCorner()),
+    });
+  }
+
+  /** A stroke is being dragged over the surface. */
+  get dragging(): boolean {
+    return this.tool.dragging;
+  }
 
   /** After a state is shown: a selected stroke that is gone is deselected; else the inputs show it. */
   follow(state: DesignState): void {
@@ -132,7 +160,7 @@ export class StrokeSelection {
   private endLiveRecolour(): void {
     const stroke = this.selectedStroke();
     const shown = this.host.preview()?.session.strokes.find((s) => s.id === this.selected);
-    if (stroke && shown && !this.host.dragging() && !sameStroke(stroke, shown)) void this.host.commit({ kind: 'updateStroke', stroke: shown });
+    if (stroke && shown && !this.dragging && !sameStroke(stroke, shown)) void this.host.commit({ kind: 'updateStroke', stroke: shown });
   }
 
   editStroke(id: string, change: (stroke: Stroke) => Stroke, message: (stroke: Stroke) => string): void {
@@ -148,7 +176,7 @@ export class StrokeSelection {
 
   deleteStroke(id: string): void {
     const stroke = this.host.state()?.session.strokes.find((s) => s.id === id);
-    if (!stroke || this.host.dragging()) return;
+    if (!stroke || this.dragging) return;
     void this.host.commit({ kind: 'deleteStroke', id }).then(() => this.host.status.show(`Deleted ${strokeUi(stroke).name}. Undo brings it back.`));
   }
 }

@@ -9,6 +9,7 @@
 //   'forked'  (string, the message): this tab's work moved to a new slot.
 
 import { serializeSession } from '../core/formats/sessionFile.ts';
+import { Emitter } from './Emitter.ts';
 import type { DesignState, LoadedModel } from './DesignState.ts';
 import type { TabPresence } from './TabPresence.ts';
 import {
@@ -45,7 +46,13 @@ function reasonOf(error: unknown): string {
   return `${what}: ${name || 'error'}${detail ? ` ${detail}` : ''}`;
 }
 
-export class TabAutosave extends EventTarget {
+export interface TabAutosaveEvents {
+  health: AutosaveHealth;
+  /** The message. */
+  forked: string;
+}
+
+export class TabAutosave extends Emitter<TabAutosaveEvents> {
   /** This page load (a reload is another writer). */
   readonly writer = randomId();
   private slotId: string;
@@ -206,9 +213,7 @@ export class TabAutosave extends EventTarget {
     void this.presence.claim(this.slotId);
     writeTabDesignId(this.slotId);
     this.presence.release(previous);
-    this.dispatchEvent(new CustomEvent('forked', {
-      detail: 'Another tab saved changes to this design too: both are kept, this tab\'s as a separate design in this browser.',
-    }));
+    this.emit('forked', 'Another tab saved changes to this design too: both are kept, this tab\'s as a separate design in this browser.');
   }
 
   private storeModel(model: LoadedModel, key: string): void {
@@ -223,6 +228,6 @@ export class TabAutosave extends EventTarget {
   private health(channel: AutosaveChannel, ok: boolean, message: string): void {
     if (this.broken[channel] === !ok) return; // no change: said already
     this.broken[channel] = !ok;
-    this.dispatchEvent(new CustomEvent<AutosaveHealth>('health', { detail: { channel, ok, message } }));
+    this.emit('health', { channel, ok, message });
   }
 }

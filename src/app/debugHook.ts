@@ -4,8 +4,9 @@
 // specular(): the last specular solve's figures; timeSpecularUpdates(n): a live update, timed;
 // specularShading(on): draw with or without the highlight (the diffuse shading alone).
 
-import { Vector3, type PerspectiveCamera, type WebGLRenderer } from 'three';
-import type { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { Vector3 } from 'three';
+import type { Viewport } from '../render/Viewport.ts';
+import type { DesignEngine } from './DesignEngine.ts';
 
 export interface SpecularFigures {
   strokes: number;
@@ -23,22 +24,35 @@ export interface SpecularFigures {
   updates: number[];
 }
 
-export interface DebugHost {
-  camera: PerspectiveCamera;
-  controls: OrbitControls;
-  renderer: WebGLRenderer;
-  canvas: HTMLCanvasElement;
-  /** Draws one frame now (model and corner sphere). */
-  renderNow(): void;
-  flying(): boolean;
-  specular(): SpecularFigures | null;
-  /** Re-solves the specular light and prefilters it (what one live update does). */
-  respecular(): void;
-  /** Shades with the specular light (when there is one) or without it. */
-  specularShading(on: boolean): void;
+/** The last specular solve's figures; `liveUpdates`: the painting's (Painting.ts). */
+function specularFigures(engine: DesignEngine, viewport: Viewport, liveUpdates: readonly number[]): SpecularFigures | null {
+  const lighting = engine.specularLighting;
+  if (!lighting) return null;
+  return {
+    strokes: engine.state?.session.strokes.filter((s) => s.kind === 'specular').length ?? 0,
+    paintedVertices: lighting.fit.constrained,
+    lights: lighting.lightCount,
+    sources: lighting.sources.count,
+    faceSize: lighting.cube.size,
+    prefilterSize: viewport.specular.prefilterSize,
+    solveMs: liveUpdates.at(-1) ?? 0,
+    uploadMs: viewport.specular.lastUploadMs,
+    fitMaxError: lighting.fit.maxError,
+    updates: [...liveUpdates],
+  };
 }
 
-export function installDebugHook(host: DebugHost): void {
+export function installDebugHook(viewport: Viewport, engine: DesignEngine, liveUpdates: readonly number[]): void {
+  const { camera, controls, renderer, canvas } = viewport;
+  const host = {
+    camera, controls, renderer, canvas,
+    /** Draws one frame now (model and corner sphere). */
+    renderNow: () => viewport.renderNow(),
+    /** Re-solves the specular light and prefilters it (what one live update does). */
+    respecular: () => engine.solve({ diffuse: false, specular: true }),
+    /** Shades with the specular light (when there is one) or without it. */
+    specularShading: (on: boolean) => viewport.specular.setShading(on),
+  };
   const point = new Vector3();
   (window as unknown as { __illumbrush: unknown }).__illumbrush = {
     camera: () => ({
@@ -46,7 +60,7 @@ export function installDebugHook(host: DebugHost): void {
       target: host.controls.target.toArray(),
       up: host.camera.up.toArray(),
       fov: host.camera.fov,
-      flying: host.flying(),
+      flying: viewport.flight.flying,
     }),
     project: (points: number[][]) => {
       const rect = host.canvas.getBoundingClientRect();
@@ -84,7 +98,7 @@ export function installDebugHook(host: DebugHost): void {
       host.specularShading(true);
       return ms;
     },
-    specular: () => host.specular(),
+    specular: () => specularFigures(engine, viewport, liveUpdates),
     /** Shades with the specular light or without it (the diffuse shading alone), and draws a frame. */
     specularShading: (on: boolean) => {
       host.specularShading(on);

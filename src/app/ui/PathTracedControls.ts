@@ -14,10 +14,10 @@ export class PathTracedControls {
   constructor(private readonly ui: PathTracedElements, private readonly mode: PathTracedMode, handlers: { exportImage(): void; failed(message: string): void }) {
     ui.pathTraced.addEventListener('change', () => mode.setEnabled(ui.pathTraced.checked));
     ui.exportImage.addEventListener('click', () => handlers.exportImage());
-    mode.addEventListener('change', () => this.show());
-    mode.addEventListener('failed', (event) => {
+    mode.on('change', () => this.show());
+    mode.on('failed', (message) => {
       ui.pathTraced.checked = false;
-      handlers.failed((event as CustomEvent<string>).detail);
+      handlers.failed(message);
     });
     this.show();
   }

@@ -1,13 +1,14 @@
 // A small notice over the viewport's bottom-left corner, not modal: the other designs autosaved in
 // this browser that no open tab is editing, each with Restore. Restoring one puts it in this tab;
-// the design the tab had stays autosaved (and is offered in its turn). Dispatches 'restore'
-// (CustomEvent<string>, the design's id).
+// the design the tab had stays autosaved (and is offered in its turn). Emits 'restore' (the
+// design's id).
 
+import { Emitter } from '../Emitter.ts';
 import { describeDesign, type DesignInfo } from '../recentDesigns.ts';
 
 const MAX_ROWS = 5;
 
-export class RecoveryNotice extends EventTarget {
+export class RecoveryNotice extends Emitter<{ restore: string }> {
   private readonly root = document.createElement('section');
   /** The list the user dismissed: shown again only when it changes. */
   private dismissed = '';
@@ -47,7 +48,7 @@ export class RecoveryNotice extends EventTarget {
       restore.textContent = 'Restore';
       restore.setAttribute('aria-label', `Restore ${what.textContent}`);
       restore.title = 'Restore: continue this design in this tab; the design this tab has now stays autosaved';
-      restore.addEventListener('click', () => this.dispatchEvent(new CustomEvent('restore', { detail: design.id })));
+      restore.addEventListener('click', () => this.emit('restore', design.id));
       row.append(what, restore);
       list.append(row);
     }

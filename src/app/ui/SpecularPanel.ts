@@ -47,8 +47,8 @@ export function findSpecularControls(): SpecularControls {
 }
 
 export interface SpecularPanelHandlers {
-  /** A new session material (one undo step). */
-  editMaterial(make: (material: Material) => Material): void;
+  /** A new session material (one undo step); a field settled on what it already said is none. */
+  editMaterial(material: Material): void;
   /** The cube's smallest face size (one undo step). */
   editFaceSize(size: number): void;
   showCross(show: boolean): void;
@@ -74,34 +74,44 @@ export function withLobeChange(material: Material, change: { model?: 'phong' | '
 }
 
 export class SpecularPanel {
-  constructor(
-    private readonly ui: SpecularControls,
-    showCross: boolean,
-    handlers: SpecularPanelHandlers,
-  ) {
+  /** The session the fields show. */
+  private shown: Session | null = null;
+  private readonly ui: SpecularControls;
+
+  constructor(ui: SpecularControls, showCross: boolean, handlers: SpecularPanelHandlers) {
+    this.ui = ui;
+    const edit = (make: (material: Material) => Material) => {
+      const session = this.shown;
+      if (!session) return;
+      const material = make(session.material);
+      // A field settled on what it already said (Enter then blur) is no edit.
+      if (JSON.stringify(material) === JSON.stringify(session.material)) this.showSession(session);
+      else handlers.editMaterial(material);
+    };
     ui.showCross.checked = showCross;
     ui.roughness.min = String(MIN_ROUGHNESS);
     ui.shininess.min = String(SHININESS_RANGE.min);
     ui.shininess.max = String(SHININESS_RANGE.max);
     ui.model.addEventListener('change', () => {
       const model = ui.model.value === 'ggx' ? 'ggx' : 'phong';
-      handlers.editMaterial((m) => withLobeChange(m, { model }));
+      edit((m) => withLobeChange(m, { model }));
     });
     ui.shininess.addEventListener('change', () => {
       const value = Number(ui.shininess.value);
       const valid = ui.shininess.value.trim() !== '' && Number.isFinite(value) && value >= SHININESS_RANGE.min && value <= SHININESS_RANGE.max;
       ui.shininess.setAttribute('aria-invalid', String(!valid));
-      if (valid) handlers.editMaterial((m) => withLobeChange(m, { shininess: value }));
+      if (valid) edit((m) => withLobeChange(m, { shininess: value }));
     });
     ui.roughness.addEventListener('input', () => { ui.roughnessValue.textContent = Number(ui.roughness.value).toFixed(2); });
-    ui.roughness.addEventListener('change', () => handlers.editMaterial((m) => withLobeChange(m, { roughness: Number(ui.roughness.value) })));
-    ui.specularColor.addEventListener('change', () => handlers.editMaterial((m) => ({ ...m, specular: albedoFromHex(ui.specularColor.value) })));
+    ui.roughness.addEventListener('change', () => edit((m) => withLobeChange(m, { roughness: Number(ui.roughness.value) })));
+    ui.specularColor.addEventListener('change', () => edit((m) => ({ ...m, specular: albedoFromHex(ui.specularColor.value) })));
     ui.showCross.addEventListener('change', () => handlers.showCross(ui.showCross.checked));
     ui.cubeSize.addEventListener('change', () => handlers.editFaceSize(Number(ui.cubeSize.value)));
   }
 
   showSession(session: Session): void {
     const { ui } = this;
+    this.shown = session;
     let material: SpecularMaterial;
     try {
       material = specularMaterialOf(session.material);
