@@ -36,7 +36,7 @@ import { LightViews } from './ui/LightViews.ts';
 import { Panel } from './ui/Panel.ts';
 import { PathTracedControls } from './ui/PathTracedControls.ts';
 import { showSolveReadouts } from './ui/SolveReadouts.ts';
-import { SpecularPanel, findSpecularControls } from './ui/SpecularPanel.ts';
+import { SpecularPanel, describeLobe, findSpecularControls } from './ui/SpecularPanel.ts';
 import { StatusBar } from './ui/StatusBar.ts';
 import { StrokeList } from './ui/StrokeList.ts';
 import { bindToolbar } from './ui/Toolbar.ts';
@@ -92,7 +92,7 @@ export class App {
       addStroke: (stroke) => editor.addPainted(stroke),
     });
     this.strokeList = new StrokeList(ui.strokeList, ui.strokeListEmpty, {
-      select: (id) => this.selection.select(id),
+      select: (id) => this.selection.select(id, { keepTool: true }),
       rename: (id, name) => this.selection.editStroke(id, (s) => renamed(s, name), (s) => `Renamed the stroke to "${strokeUi(s).name}".`),
       setHidden: (id, hidden) => this.selection.editStroke(id, (s) => withHidden(s, hidden), (s) =>
         hidden ? `Hid ${strokeUi(s).name}: it takes no part in the solve until shown again.` : `Showing ${strokeUi(s).name} again.`),
@@ -141,7 +141,7 @@ export class App {
     });
     this.tools = new ToolSwitch(ui, { painting: this.painting, select: this.selection.tool, rotate: this.rotationControl.tool }, engine, this.selection, status);
     this.specularPanel = new SpecularPanel(this.specularUi, this.prefs.showCross, {
-      editMaterial: (material) => void commit({ kind: 'material', material }),
+      editMaterial: (material) => void commit({ kind: 'material', material }).then(() => status.show(`Specular: ${describeLobe(material)}.`)),
       showCross: (show) => setPref('showCross', show),
       editFaceSize: (faceSize) => void commit({ kind: 'specularFaceSize', faceSize }),
     });
@@ -233,8 +233,11 @@ export class App {
       solve: () => {
         // A cancelled or failed transfer is computed again; the preview light is solved meanwhile.
         const { engine } = this;
-        if (engine.ready && !(engine.previewing && !engine.computing)) engine.solve();
-        else if (!engine.computing) void this.editor.reshow();
+        if (engine.ready && !(engine.previewing && !engine.computing)) {
+          engine.once('solved', (report) => this.status.show(`Solved: ${report.lighting.bands} bands, ` +
+            `${report.paintedVertices.toLocaleString('en')} painted ${report.paintedVertices === 1 ? 'vertex' : 'vertices'}, ${report.milliseconds.toFixed(1)} ms.`));
+          engine.solve();
+        } else if (!engine.computing) void this.editor.reshow();
       },
     });
     bindKeys({

@@ -6,6 +6,11 @@ export class Emitter<Events extends object> extends EventTarget {
     this.addEventListener(type, (event) => listener((event as CustomEvent<Events[K]>).detail));
   }
 
+  /** `listener` for the next `type` event only. */
+  once<K extends keyof Events & string>(type: K, listener: (detail: Events[K]) => void): void {
+    this.addEventListener(type, (event) => listener((event as CustomEvent<Events[K]>).detail), { once: true });
+  }
+
   protected emit<K extends keyof Events & string>(type: K, detail: Events[K]): void {
     this.dispatchEvent(new CustomEvent(type, { detail }));
   }

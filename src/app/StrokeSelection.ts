@@ -77,12 +77,17 @@ export class StrokeSelection {
     else this.showBrushInputs();
   }
 
-  /** Selects stroke `id` (the Select stroke tool comes with it), or deselects (null). */
-  select(id: string | null): void {
+  /**
+   * Selects stroke `id`, or deselects (null). On the model the Select stroke tool comes with it;
+   * from the stroke list (`keepTool`) the tool in hand stays.
+   */
+  select(id: string | null, options: { keepTool?: boolean } = {}): void {
     if (id === this.selected) return;
     this.endLiveRecolour();
+    const was = this.selectedStroke();
     this.selected = id;
-    if (id) this.host.selectTool();
+    if (id && !options.keepTool) this.host.selectTool();
+    if (!id && was) this.host.status.show(`Deselected ${strokeUi(was).name}.`);
     this.host.engine.setSelected(id);
     this.host.strokeList.showSelection(id);
     this.showBrushInputs();

@@ -26,9 +26,13 @@ export interface ToolSet {
   readonly rotate: RotateLightingTool;
 }
 
-const HINTS: Partial<Record<NonNullable<Tool>, string>> = {
-  rotate: 'Rotate lighting: press on a highlight or a shadow on the model and drag it where you want it. Esc during the drag puts the light back.',
+/** What the status bar says as each tool is taken up (the last tool's words would be stale). */
+const HINTS: Record<NonNullable<Tool> | 'none', string> = {
+  diffuse: 'Diffuse brush: paint the colour a place should have; the light is solved to make it so.',
   specular: 'Specular brush: paint a highlight where you want to see one from here; the light is placed so that it shows there from this view.',
+  select: 'Select stroke: click a stroke to select it, drag it to move it over the surface.',
+  rotate: 'Rotate lighting: press on a highlight or a shadow on the model and drag it where you want it. Esc during the drag puts the light back.',
+  none: 'No tool: a left-drag orbits the camera. B, S, V or R takes a tool up.',
 };
 
 export class ToolSwitch {
@@ -59,6 +63,7 @@ export class ToolSwitch {
 
   set(tool: Tool): void {
     if (tool !== 'select' && this.selection.selected) this.selection.select(null);
+    const previous = this.current;
     this.current = tool;
     const { painting, select, rotate } = this.tools;
     painting.diffuse.active = tool === 'diffuse';
@@ -74,8 +79,7 @@ export class ToolSwitch {
     viewportWrap.classList.toggle('selecting', tool === 'select');
     if (tool !== 'select') viewportWrap.classList.remove('over-stroke');
     this.showPainting();
-    const hint = tool && HINTS[tool];
-    if (hint) this.status.show(hint);
+    if (tool !== previous) this.status.show(HINTS[tool ?? 'none']);
     if (!painting.active) painting.showOutline(null);
   }
 

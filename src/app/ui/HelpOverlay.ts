@@ -29,11 +29,12 @@ export const SHORTCUTS: readonly [keys: string, what: string][] = [
 ];
 
 export class HelpOverlay {
-  constructor(
-    private readonly dialog: HTMLElement,
-    list: HTMLElement,
-    close: HTMLButtonElement,
-  ) {
+  private readonly dialog: HTMLElement;
+  private readonly list: HTMLElement;
+
+  constructor(dialog: HTMLElement, list: HTMLElement, close: HTMLButtonElement) {
+    this.dialog = dialog;
+    this.list = list;
     for (const [keys, what] of SHORTCUTS) {
       const dt = document.createElement('dt');
       dt.textContent = shortcutText(keys);
@@ -48,7 +49,9 @@ export class HelpOverlay {
     return !this.dialog.hidden;
   }
 
+  /** Opened, the list has the focus, so the arrows and Page Up/Down scroll it where it is taller than the window. */
   toggle(open = !this.open): void {
     this.dialog.hidden = !open;
+    if (open) this.list.focus({ preventScroll: true });
   }
 }

@@ -73,6 +73,13 @@ export function withLobeChange(material: Material, change: { model?: 'phong' | '
   return { ...withSpecularMaterial(material, next), shininess };
 }
 
+/** "GGX, roughness 0.45, specular colour #808080" */
+export function describeLobe(material: Material): string {
+  const lobe = specularMaterialOf(material);
+  const width = lobe.model === 'phong' ? `Phong, shininess ${lobe.shininess}` : `GGX, roughness ${lobe.roughness.toFixed(2)}`;
+  return `${width}, specular colour ${hexFromAlbedo(material.specular)}`;
+}
+
 export class SpecularPanel {
   /** The session the fields show. */
   private shown: Session | null = null;

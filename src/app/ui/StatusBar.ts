@@ -1,5 +1,7 @@
 // The status bar: one message (info, busy or error) and a progress bar with Cancel that appears
-// only for work that lasts over half a second. Its space is always reserved (style.css).
+// only for work that lasts over half a second. Its space is always reserved (style.css). A
+// message longer than its two lines opens in full on a click (and closes on another, or when the
+// next message comes).
 
 export type MessageKind = 'info' | 'busy' | 'error';
 
@@ -21,12 +23,17 @@ export class StatusBar {
     cancelButton: HTMLButtonElement,
   ) {
     cancelButton.addEventListener('click', () => this.cancel?.());
+    message.addEventListener('click', () => {
+      if (message.classList.contains('clipped') || message.classList.contains('expanded')) message.classList.toggle('expanded');
+    });
   }
 
   show(text: string, kind: MessageKind = 'info'): void {
-    this.message.textContent = text;
-    this.message.title = text;
-    this.message.className = `message ${kind}`;
+    const { message } = this;
+    message.textContent = text;
+    message.title = text;
+    message.className = `message ${kind}`;
+    message.classList.toggle('clipped', message.scrollHeight > message.clientHeight + 1);
   }
 
   error(text: string): void {

@@ -110,7 +110,6 @@ export class StrokeList {
     item.addEventListener('click', (e) => {
       if (!(e.target instanceof HTMLButtonElement)) handlers.select(id);
     });
-    name.addEventListener('focus', () => handlers.select(id));
     name.addEventListener('change', () => handlers.rename(id, name.value));
     name.addEventListener('keydown', (e) => {
       if (e.key === 'Enter') name.blur();
