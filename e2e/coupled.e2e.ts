@@ -4,15 +4,14 @@
 // solve; seen from where it was painted the highlight is the diffuse shading plus the painted
 // radiance; and the exported environment.hdr is the one light: lighting.json is its SH projection
 // (the SH part and the lights), diffuse.hdr + specular.hdr its two parts.
-import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
-import type { Download, Page } from 'playwright-core';
+import type { Page } from 'playwright-core';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { projectLatLong } from '../src/core/sh/latlong.ts';
 import { evalSH } from '../src/core/sh/basis.ts';
 import { linearToSrgb, srgbToLinear } from '../src/core/color/colorPick.ts';
 import {
-  channelDistance, cornerSquare, diffusePixelsAt, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
+  channelDistance, cornerSquare, diffusePixelsAt, drag, exportEnvironment, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount,
   viewportGrid, waitForSolves, withApp, type RGB,
 } from './harness.ts';
 
@@ -88,14 +87,9 @@ describe('one environment for the diffuse and the specular brush', () => {
   });
 
   test('Export environment: environment.hdr = diffuse.hdr + specular.hdr, and lighting.json is its SH projection', async () => {
-    const downloads: Download[] = [];
-    page.on('download', (d) => downloads.push(d));
-    await page.getByRole('button', { name: 'Export environment' }).click();
-    await expect.poll(() => downloads.length).toBe(8);
-    page.removeAllListeners('download');
-    const read = async (name: string) => readFileSync((await downloads.find((d) => d.suggestedFilename() === name)!.path())!);
-    const environment = decodeRGBE(await read('environment.hdr'));
-    const sh = decodeRGBE(await read('diffuse.hdr')), lights = decodeRGBE(await read('specular.hdr'));
+    const { files } = await exportEnvironment(page);
+    const environment = decodeRGBE(files['environment.hdr']);
+    const sh = decodeRGBE(files['diffuse.hdr']), lights = decodeRGBE(files['specular.hdr']);
     let sumWorst = 0, lightPeak = 0, mean = 0;
     for (let p = 0; p < environment.data.length; p += 3) {
       // RGBE keeps each channel to 1/256 of its pixel's brightest one.
@@ -111,7 +105,7 @@ describe('one environment for the diffuse and the specular brush', () => {
     // part dips a hair below 0 between its constraint directions diffuse.hdr holds 0 there.
     expect(sumWorst).toBeLessThan(0.02);
     // lighting.json: the SH of all of the environment's light (what an SH-lit engine should use).
-    const lighting = JSON.parse((await read('lighting.json')).toString('utf8')) as { bands: number; coefficients: number[][] };
+    const lighting = JSON.parse(new TextDecoder().decode(files['lighting.json'])) as { bands: number; coefficients: number[][] };
     const projected = projectLatLong(environment.data, environment.width, environment.height, lighting.bands);
     let worst = 0, size = 0;
     lighting.coefficients.forEach((row, i) => row.forEach((c, ch) => { worst = Math.max(worst, Math.abs(c - projected[3 * i + ch])); size = Math.max(size, Math.abs(c)); }));
@@ -120,7 +114,7 @@ describe('one environment for the diffuse and the specular brush', () => {
 
     // lighting.glsl compiles in the browser's WebGL2 and gives, on the GPU, the radiance and the
     // irradiance (Σ Âₗ cᵢ Yᵢ) of lighting.json's first 3 bands.
-    const glsl = (await read('lighting.glsl')).toString('utf8');
+    const glsl = new TextDecoder().decode(files['lighting.glsl']);
     const directions = [[0, 1, 0], [0.6, 0, 0.8], [-0.48, 0.6, -0.64], [0, -1, 0]];
     const gpu = await page.evaluate(({ glsl, directions }) => {
       const gl = document.createElement('canvas').getContext('webgl2')!;

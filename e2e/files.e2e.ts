@@ -9,7 +9,7 @@ import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
 import { targetRadianceFromPick } from '../src/core/color/colorPick.ts';
 import {
-  autosavedText, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, setAutosavedText, solveCount,
+  autosavedText, channelDistance, cornerSquare, drag, exportEnvironment, frames, line, modelBox, pickColor, pixelsAt, screenshot, setAutosavedText, solveCount,
   statusText, viewportGrid, waitForComputedTransfer, waitForSolves, withApp,
 } from './harness.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
@@ -75,22 +75,29 @@ describe('files and autosave', () => {
     expect(session.transfer.samples).toBe(64);
   });
 
-  test('Export environment downloads environment.hdr (1024×512 lat-long) and lighting.json that agree', async () => {
+  test('Export environment downloads bunny-lighting.zip: environment.hdr (1024×512 lat-long) and lighting.json that agree', async () => {
+    const exported = await exportEnvironment(page);
+    expect(exported.name).toBe('bunny-lighting.zip');
+    // With the diffuse and specular parts on their own (no specular light painted here: the
+    // environment is the diffuse light alone; e2e/specular.e2e.ts checks the sum).
+    const names = ['environment.hdr', 'diffuse.hdr', 'specular.hdr', 'lighting.json', 'lighting-three.js', 'lighting.glsl', 'lighting-unity.cs', 'blender-world.py'];
+    expect(Object.keys(exported.files)).toEqual(names);
+    // On request, the same files one by one, byte for byte.
+    await page.getByLabel('Export as').selectOption('files');
     const downloads: Download[] = [];
     page.on('download', (d) => downloads.push(d));
     await page.getByRole('button', { name: 'Export environment' }).click();
-    // With the diffuse and specular parts on their own (no specular light painted here: the
-    // environment is the diffuse light alone; e2e/specular.e2e.ts checks the sum).
     await expect.poll(() => downloads.length).toBe(8);
-    expect(downloads.map((d) => d.suggestedFilename()).sort()).toEqual(['blender-world.py', 'diffuse.hdr', 'environment.hdr', 'lighting-three.js', 'lighting-unity.cs', 'lighting.glsl', 'lighting.json', 'specular.hdr']);
     page.removeAllListeners('download');
-    const byName = new Map(downloads.map((d) => [d.suggestedFilename(), d]));
-    const hdrBytes = await downloadText(byName.get('environment.hdr')!);
+    await page.getByLabel('Export as').selectOption('zip');
+    expect(downloads.map((d) => d.suggestedFilename()).sort()).toEqual([...names].sort());
+    for (const download of downloads) expect(new Uint8Array(await downloadText(download)), download.suggestedFilename()).toEqual(exported.files[download.suggestedFilename()]);
+    const hdrBytes = Buffer.from(exported.files['environment.hdr']);
     const header = hdrBytes.subarray(0, 80).toString('latin1');
     expect(header).toMatch(/^#\?RADIANCE\n/);
     expect(header).toContain('FORMAT=32-bit_rle_rgbe');
     expect(header).toContain('-Y 512 +X 1024');
-    const lighting = JSON.parse((await downloadText(byName.get('lighting.json')!)).toString('utf8'));
+    const lighting = JSON.parse(new TextDecoder().decode(exported.files['lighting.json']));
     expect(lighting.format).toBe('illumination-brush-lighting');
     expect(lighting.version).toBe(1);
     expect(lighting.coefficients).toHaveLength(lighting.bands * lighting.bands);

@@ -1,14 +1,13 @@
 // Journey 1 (paper Fig. 3): the bunny under soft white light; paint orange on its back and the
 // painted place shows orange; paint blue below; Undo takes the blue back.
 import { describe, expect, test } from 'vitest';
-import { readFileSync } from 'node:fs';
-import type { Download, Page } from 'playwright-core';
+import type { Page } from 'playwright-core';
 import { evalSHSum } from '../src/core/sh/basis.ts';
 import { shToLatLong } from '../src/core/sh/latlong.ts';
 import { displayColor } from '../src/core/color/colorPick.ts';
 import { FRAMING_DIRECTION } from '../src/render/framing.ts';
 import {
-  BACKGROUND, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, diffusePixelsAt, screenshot,
+  BACKGROUND, channelDistance, cornerSquare, drag, exportEnvironment, frames, line, modelBox, pickColor, pixelsAt, diffusePixelsAt, screenshot,
   solveCount, statusText, viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
@@ -99,13 +98,8 @@ describe('first light', () => {
   });
 
   test('the corner sphere and the panorama show the solved lighting that Export writes', async () => {
-    const downloads: Download[] = [];
-    page.on('download', (d) => downloads.push(d));
-    await page.getByRole('button', { name: 'Export environment' }).click();
-    await expect.poll(() => downloads.some((d) => d.suggestedFilename() === 'lighting.json')).toBe(true);
-    page.removeAllListeners('download');
-    const file = downloads.find((d) => d.suggestedFilename() === 'lighting.json')!;
-    const lighting = JSON.parse(readFileSync((await file.path())!, 'utf8')) as { bands: number; coefficients: number[][] };
+    const { files } = await exportEnvironment(page);
+    const lighting = JSON.parse(new TextDecoder().decode(files['lighting.json'])) as { bands: number; coefficients: number[][] };
     const radiance = (d: readonly number[]) => [0, 1, 2].map((c) => evalSHSum(lighting.bands, lighting.coefficients.map((row) => row[c]), d[0], d[1], d[2]));
     const toByte = (rgb: number[]) => displayColor(rgb, 0).map((v) => Math.round(255 * v)) as RGB;
 

@@ -1,8 +1,9 @@
 // What the browser tests share: the system Chromium with software WebGL, opening the app, waiting
 // for the light to be solved and drawn, reading the viewport's pixels, painting with the mouse.
-import { mkdirSync } from 'node:fs';
+import { mkdirSync, readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { unzipSync } from 'fflate';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
 import { afterAll, beforeAll, inject } from 'vitest';
 import { TAB_DESIGN_KEY, designKey } from '../src/app/autosave.ts';
@@ -179,6 +180,16 @@ export async function setAutosavedText(page: Page, text: string): Promise<void> 
     if (id === null) throw new Error('this tab has no autosaved design');
     localStorage.setItem(prefix + id, text);
   }, [TAB_DESIGN_KEY, designKey(''), text]);
+}
+
+/** Export environment as the app does by default, one zip named after the design: its name and its files. */
+export async function exportEnvironment(page: Page): Promise<{ name: string; files: Record<string, Uint8Array> }> {
+  // (float EXR of three 1024 × 512 maps and eighteen faces takes the page a few seconds)
+  const [download] = await Promise.all([
+    page.waitForEvent('download', { timeout: 60_000 }),
+    page.getByRole('button', { name: 'Export environment' }).click(),
+  ]);
+  return { name: download.suggestedFilename(), files: unzipSync(new Uint8Array(readFileSync((await download.path())!))) };
 }
 
 export async function statusText(page: Page): Promise<string> {

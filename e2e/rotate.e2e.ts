@@ -251,12 +251,14 @@ describe('rotate lighting', () => {
     await pitch.press('Tab');
     await waitForSolves(page, solves + 1);
     expect(await fields()).toEqual(['90', '-30', '0']);
-    // Nonsense is refused and changes nothing.
+    // Nonsense is refused, says why, changes nothing, and the field shows its value again.
     const roll = page.getByRole('spinbutton', { name: 'Roll', exact: true });
     const text = await savedText();
     await roll.fill('');
-    await roll.press('Tab');
     expect(await roll.getAttribute('aria-invalid')).toBe('true');
+    await roll.press('Tab');
+    expect(await statusText(page)).toBe('Roll takes a number of degrees: it is back to 0°.');
+    expect(await roll.inputValue()).toBe('0');
     expect(await savedText()).toBe(text);
     // Two undo steps back to the identity.
     for (let k = 0; k < 2; k++) {

@@ -8,20 +8,19 @@
 // was); e2e/coupled.e2e.ts paints in the default, one environment for both brushes.
 import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
-import type { Download, Page } from 'playwright-core';
+import type { Page } from 'playwright-core';
 import { parseSession } from '../src/core/formats/sessionFile.ts';
 import type { Stroke } from '../src/core/formats/Session.ts';
 import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
 import { surfacePointPosition } from '../src/core/strokes/surfacePoint.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
-import { unzipSync } from 'fflate';
 import { verticalCrossDirection } from '../src/core/specular/cubeLayouts.ts';
 import { latLongDirection } from '../src/core/sh/latlong.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { vertexMirror } from '../src/core/specular/specularShading.ts';
 import { linearToSrgb, srgbToLinear } from '../src/core/color/colorPick.ts';
 import {
-  cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, viewportGrid,
+  cornerSquare, drag, exportEnvironment, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, viewportGrid,
   waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
@@ -270,7 +269,8 @@ describe('specular brush', () => {
     const mirrors = mirrorDirections(stroke);
     const offMirrors = (d: number[]) => Math.min(...mirrors.map((r) => degrees(r, d)));
 
-    // The vertical cross: bright where the mirror directions point, black elsewhere on the cross.
+    // The vertical cross of the lights alone: bright where the mirror directions point, black elsewhere on the cross.
+    await page.getByLabel('Light shown').selectOption('specular');
     await page.getByRole('checkbox', { name: 'Show cube map' }).check();
     const crossCanvas = page.getByLabel('Specular cube map');
     await expect.poll(() => crossCanvas.evaluate((c) => (c as HTMLCanvasElement).width)).toBeGreaterThan(100);
@@ -345,12 +345,9 @@ describe('specular brush', () => {
     expect(Math.max(...offLight)).toBeLessThan(12); // 8° plus the sphere's pixels (3° at its rim)
 
     // Export environment: environment.hdr = diffuse.hdr + specular.hdr, with the light at the mirror direction.
-    const downloads: Download[] = [];
-    page.on('download', (download) => downloads.push(download));
-    await page.getByRole('button', { name: 'Export environment' }).click();
-    await expect.poll(() => downloads.map((f) => f.suggestedFilename()).sort().join(',')).toBe('blender-world.py,diffuse.hdr,environment.hdr,lighting-three.js,lighting-unity.cs,lighting.glsl,lighting.json,specular.hdr');
-    const read = async (name: string) => decodeRGBE(new Uint8Array(readFileSync((await downloads.find((f) => f.suggestedFilename() === name)!.path())!)));
-    const [environment, diffuse, specular] = [await read('environment.hdr'), await read('diffuse.hdr'), await read('specular.hdr')];
+    let exported = await exportEnvironment(page);
+    expect(Object.keys(exported.files).sort().join(',')).toBe('blender-world.py,diffuse.hdr,environment.hdr,lighting-three.js,lighting-unity.cs,lighting.glsl,lighting.json,specular.hdr');
+    const [environment, diffuse, specular] = ['environment.hdr', 'diffuse.hdr', 'specular.hdr'].map((name) => decodeRGBE(exported.files[name]));
     let worst = 0, peak = 0, peakAt = 0;
     for (let k = 0; k < environment.data.length; k++) {
       const total = diffuse.data[k] + specular.data[k];
@@ -364,6 +361,53 @@ describe('specular brush', () => {
     expect(peak).toBeGreaterThan(1);
     expect(offMirrors(peakDirection)).toBeLessThan(8);
 
+    // The panorama shows that environment: its SH part is diffuse.hdr through the display transform,
+    // and the whole environment has the highlight's bright spot where specular.hdr has its peak.
+    await page.getByRole('checkbox', { name: 'Show panorama' }).check();
+    const panorama = async () => {
+      await frames(page);
+      return page.getByLabel('Environment panorama').evaluate((c) => {
+        const canvas = c as HTMLCanvasElement;
+        return { width: canvas.width, height: canvas.height, data: Array.from(canvas.getContext('2d')!.getImageData(0, 0, canvas.width, canvas.height).data) };
+      });
+    };
+    await page.getByLabel('Light shown').selectOption('diffuse');
+    const shPanorama = await panorama();
+    const scale = diffuse.width / shPanorama.width;
+    let shWorst = 0;
+    for (let j = 0; j < shPanorama.height; j += 3) {
+      for (let i = 0; i < shPanorama.width; i += 3) {
+        // (the panorama's pixel centre is between four of the map's: their mean)
+        for (let c = 0; c < 3; c++) {
+          let sum = 0;
+          for (const [dj, di] of [[1, 1], [1, 2], [2, 1], [2, 2]]) sum += diffuse.data[3 * ((j * scale + dj) * diffuse.width + i * scale + di) + c];
+          shWorst = Math.max(shWorst, Math.abs(shPanorama.data[4 * (j * shPanorama.width + i) + c] - 255 * linearToSrgb(GAIN * sum / 4)));
+        }
+      }
+    }
+    await page.getByLabel('Light shown').selectOption('environment');
+    const envPanorama = await panorama();
+    // Where specular.hdr peaks (its pixel in the panorama and the eight round it), the environment
+    // is brighter than its SH part; away from the lights (specular.hdr black) the two are the same.
+    const [pi, pj] = [Math.floor((peakAt % specular.width) / scale), Math.floor(Math.floor(peakAt / specular.width) / scale)];
+    const excessAt = (i: number, j: number) => [0, 1, 2].reduce((n, c) => n + envPanorama.data[4 * (j * envPanorama.width + i) + c] - shPanorama.data[4 * (j * shPanorama.width + i) + c], 0);
+    let spotExcess = 0, darkWorst = 0;
+    for (let dj = -1; dj <= 1; dj++) for (let di = -1; di <= 1; di++) spotExcess = Math.max(spotExcess, excessAt((pi + di + envPanorama.width) % envPanorama.width, pj + dj));
+    for (let j = 0; j < envPanorama.height; j += 2) {
+      for (let i = 0; i < envPanorama.width; i += 2) {
+        let lights = 0;
+        for (let dj = 0; dj < scale; dj++) for (let di = 0; di < scale; di++) lights += specular.data[3 * ((j * scale + dj) * specular.width + i * scale + di)];
+        if (lights === 0) darkWorst = Math.max(darkWorst, Math.abs(excessAt(i, j)));
+      }
+    }
+    console.log(`panorama: SH part within ${shWorst.toFixed(1)}/255 of diffuse.hdr; the environment ${spotExcess}/255 brighter than it at specular.hdr's peak, within ${darkWorst}/255 of it where there are no lights`);
+    expect(shWorst).toBeLessThanOrEqual(3);
+    expect(spotExcess).toBeGreaterThan(60);
+    expect(darkWorst).toBeLessThanOrEqual(3);
+    await screenshot(page, '38b-panorama-environment');
+    await page.getByRole('checkbox', { name: 'Show panorama' }).uncheck();
+    await page.getByLabel('Light shown').selectOption('specular');
+
     // A finer cube on demand (one undo step), then the environment's parts as a cross (HDR) and six faces (EXR).
     let solves2 = await solveCount(page);
     await page.getByLabel('Cube size').selectOption('256');
@@ -372,35 +416,21 @@ describe('specular brush', () => {
     await page.getByLabel('Export layout').scrollIntoViewIfNeeded();
     await page.getByLabel('Export layout').selectOption('cross');
     await screenshot(page, '39-specular-panel');
-    downloads.length = 0;
-    await page.getByRole('button', { name: 'Export environment' }).click();
-    await expect.poll(() => downloads.length).toBe(9);
-    // (the browser may report downloads out of the order the page started them)
-    const downloaded = async (name: string) => {
-      const download = downloads.find((f) => f.suggestedFilename() === name);
-      expect(download, name).toBeDefined();
-      return new Uint8Array(readFileSync((await download!.path())!));
-    };
-    const crosses = unzipSync(await downloaded('environment-cross.zip'));
-    expect(Object.keys(crosses)).toEqual(['environment-cross.hdr', 'diffuse-cross.hdr', 'specular-cross.hdr']);
-    const crossFile = decodeRGBE(crosses['specular-cross.hdr']);
+    exported = await exportEnvironment(page);
+    expect(Object.keys(exported.files).slice(8)).toEqual(['environment-cross.hdr', 'diffuse-cross.hdr', 'specular-cross.hdr']);
+    const crossFile = decodeRGBE(exported.files['specular-cross.hdr']);
     expect([crossFile.width, crossFile.height]).toEqual([3 * 256, 4 * 256]);
     let crossPeak = 0;
     for (const v of crossFile.data) crossPeak = Math.max(crossPeak, v);
     expect(crossPeak).toBeGreaterThan(1);
     expect(size).toBe(128);
-    downloads.length = 0;
     await page.getByLabel('Export layout').selectOption('faces');
     await page.getByLabel('Export format').selectOption('exr');
-    await page.getByRole('button', { name: 'Export environment' }).click();
-    // (float EXR of three 1024 × 512 maps and eighteen faces takes the page a few seconds)
-    await expect.poll(() => downloads.length, { timeout: 60_000 }).toBe(9);
-    expect(downloads.map((f) => f.suggestedFilename()).filter((n) => n.endsWith('.exr')).sort()).toEqual(['diffuse.exr', 'environment.exr', 'specular.exr']);
-    const faceFiles = unzipSync(await downloaded('environment-faces.zip'));
-    expect(Object.keys(faceFiles).slice(12)).toEqual(['px', 'nx', 'py', 'ny', 'pz', 'nz'].map((n) => `specular-${n}.exr`));
-    const exr = faceFiles['specular-px.exr'];
+    exported = await exportEnvironment(page);
+    expect(Object.keys(exported.files).slice(0, 3)).toEqual(['environment.exr', 'diffuse.exr', 'specular.exr']);
+    expect(Object.keys(exported.files).slice(8 + 12)).toEqual(['px', 'nx', 'py', 'ny', 'pz', 'nz'].map((n) => `specular-${n}.exr`));
+    const exr = exported.files['specular-px.exr'];
     expect(Array.from(exr.slice(0, 4))).toEqual([0x76, 0x2f, 0x31, 0x01]);
-    page.removeAllListeners('download');
     solves2 = await solveCount(page);
     await page.getByRole('button', { name: 'Undo' }).click(); // back to 128²
     await waitForSolves(page, solves2 + 1);

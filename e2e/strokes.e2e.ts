@@ -206,6 +206,7 @@ describe('strokes as objects', () => {
   test('the list renames, hides, reorders and deletes; shortcuts stay out of the name field', async () => {
     const rows = strokeList().locator('li');
     const name = rows.nth(0).getByRole('textbox');
+    const toolBefore = await page.getByRole('button', { name: 'Select stroke' }).getAttribute('aria-pressed');
     await name.click();
     await name.fill('');
     // Real key presses: B (Diffuse brush), V, Backspace and Delete (delete stroke) belong to the field here.
@@ -217,7 +218,8 @@ describe('strokes as objects', () => {
     const autosaved = async () => parseSession((await autosavedText(page))!, 'autosave');
     await expect.poll(async () => (await autosaved()).strokes[0].extra?.ui).toMatchObject({ name: 'Back light' });
     expect((await autosaved()).strokes).toHaveLength(2);
-    expect(await page.getByRole('button', { name: 'Select stroke' }).getAttribute('aria-pressed')).toBe('true');
+    // Renaming in the list leaves the tool in hand as it was.
+    expect(await page.getByRole('button', { name: 'Select stroke' }).getAttribute('aria-pressed')).toBe(toolBefore);
     expect(await name.inputValue()).toBe('Back light');
 
     await clickAndSolve('Hide Back light');

@@ -1,12 +1,14 @@
 // The app in a laptop's window, at 1280×800 and 1024×640 (and the toolbar at 800×600 too): the
 // shortcuts overlay fits and scrolls with Close in view, every toolbar control is on screen and
 // takes a click, each action replaces the status bar's last message (deselect, a lobe switch, Solve
-// in deferred mode), the stroke list's rename and hide leave the tool in hand alone, and a long
-// message wraps to two lines and opens in full on a click.
+// in deferred mode), the stroke list's rename and hide leave the tool in hand alone, typed rotation
+// angles stay as typed, the undo history survives a reload, and a long message wraps to two lines
+// and opens in full on a click.
 import { afterAll, beforeAll, describe, expect, test } from 'vitest';
 import type { Browser, Page } from 'playwright-core';
 import {
-  cornerSquare, drag, line, launch, modelBox, openApp, screenshot, solveCount, statusText, viewportGrid, waitForSolves, watchErrors,
+  cornerSquare, drag, line, launch, modelBox, openApp, screenshot, solveCount, statusText, viewportGrid, waitForComputedTransfer, waitForSolves,
+  watchErrors,
 } from './harness.ts';
 
 const SIZES = [
@@ -129,6 +131,57 @@ describe('the app fits the window', () => {
         await waitForSolves(page, solves + 1);
         expect(await pressed(page, 'Diffuse brush')).toBe('true');
         await page.getByRole('button', { name: 'Hide Key light' }).click();
+      });
+
+      test('typed rotation angles are kept: pitch 120 stays 120 (not yaw 180, pitch 60, roll 180)', async () => {
+        const field = (name: string) => page.getByRole('spinbutton', { name, exact: true });
+        const fields = () => Promise.all(['Yaw', 'Pitch', 'Roll'].map((name) => field(name).inputValue()));
+        let solves = await solveCount(page);
+        await field('Pitch').fill('120');
+        await field('Pitch').press('Enter');
+        await waitForSolves(page, solves + 1);
+        expect(await fields()).toEqual(['0', '120', '0']);
+        // The next field typed keeps the others as typed, and the rotation is the one all three make.
+        solves = await solveCount(page);
+        await field('Roll').fill('10');
+        await field('Roll').press('Enter');
+        await waitForSolves(page, solves + 1);
+        expect(await fields()).toEqual(['0', '120', '10']);
+        await field('Yaw').fill('');
+        await field('Yaw').press('Tab');
+        expect(await statusText(page)).toBe('Yaw takes a number of degrees: it is back to 0°.');
+        expect(await fields()).toEqual(['0', '120', '10']);
+        // Reset: the designed orientation, and the fields say so.
+        solves = await solveCount(page);
+        await page.getByRole('button', { name: 'Reset rotation' }).click();
+        await waitForSolves(page, solves + 1);
+        expect(await fields()).toEqual(['0', '0', '0']);
+      });
+
+      test('the undo history survives a reload: Undo steps back, Redo forward', async () => {
+        const strokes = () => page.getByRole('list', { name: 'Strokes' }).locator('li').count();
+        const corner = await cornerSquare(page);
+        const model = modelBox(await viewportGrid(page), corner);
+        const path = line([model.x + 0.4 * model.w, model.y + 0.6 * model.h], [model.x + 0.6 * model.w, model.y + 0.62 * model.h], 8);
+        await page.keyboard.press('b');
+        const before = await strokes();
+        let solves = await solveCount(page);
+        await drag(page, path);
+        await waitForSolves(page, solves + 1);
+        expect(await strokes()).toBe(before + 1);
+        await page.reload();
+        await waitForComputedTransfer(page);
+        expect(await strokes()).toBe(before + 1);
+        const undo = page.getByRole('button', { name: 'Undo', exact: true });
+        expect(await undo.isDisabled()).toBe(false);
+        solves = await solveCount(page);
+        await undo.click();
+        await waitForSolves(page, solves + 1);
+        expect(await strokes()).toBe(before);
+        solves = await solveCount(page);
+        await page.getByRole('button', { name: 'Redo', exact: true }).click();
+        await waitForSolves(page, solves + 1);
+        expect(await strokes()).toBe(before + 1);
       });
 
       test('a long message wraps to two lines and opens in full on a click', async () => {

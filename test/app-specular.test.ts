@@ -31,7 +31,7 @@ import { paintingViewOf, withPaintingView, type PaintingView } from '../src/core
 import { withLobeChange } from '../src/app/ui/SpecularPanel.ts';
 import { SpecularEngine, mergeTargets, specularMaterialChanged } from '../src/app/SpecularEngine.ts';
 import { unzipSync } from 'fflate';
-import { environmentFiles } from '../src/app/environmentExport.ts';
+import { designFileName, environmentFiles } from '../src/app/environmentExport.ts';
 
 /** GLSL written to run as JavaScript: declarations become `let`, the built-ins are supplied. */
 function glslFunction(params: string[], body: string): (...args: unknown[]) => unknown {
@@ -235,7 +235,7 @@ describe('app helpers', () => {
     design.setStrokes([highlightStroke()]);
     const specular = design.solve([0, 0.3826834, 0, 0.9238795]);
     const diffuse = defaultLighting();
-    const { files, clamped } = await environmentFiles({ sh: diffuse, diffuse }, specular, { width: 64, layout: 'latlong', format: 'hdr', coupled: true });
+    const { files, clamped } = await environmentFiles({ sh: diffuse, diffuse }, specular, { width: 64, layout: 'latlong', format: 'hdr', coupled: true, packaging: 'files', design: 'sphere' });
     expect(files.map((f) => f.name)).toEqual(['environment.hdr', 'diffuse.hdr', 'specular.hdr', 'lighting.json', 'lighting-three.js', 'lighting.glsl', 'lighting-unity.cs', 'blender-world.py']);
     expect(clamped).toBe(0);
     const [environment, d, s] = files.slice(0, 3).map((f) => decodeRGBE(f.bytes));
@@ -253,7 +253,7 @@ describe('app helpers', () => {
     expect(worst).toBeLessThan(1 / 64);
     expect(brightest).toBeGreaterThan(1); // the specular light is in it
     // A cube layout comes besides the lat-long maps, in the chosen format; the Blender script reads that format.
-    const faces = await environmentFiles({ sh: diffuse, diffuse }, specular, { width: 64, layout: 'faces', format: 'exr-half', coupled: false });
+    const faces = await environmentFiles({ sh: diffuse, diffuse }, specular, { width: 64, layout: 'faces', format: 'exr-half', coupled: false, packaging: 'files', design: 'sphere' });
     const names = faces.files.map((f) => f.name);
     expect(names).toEqual(['environment-half.exr', 'diffuse-half.exr', 'specular-half.exr', 'lighting.json', 'lighting-three.js', 'lighting.glsl', 'lighting-unity.cs', 'blender-world.py', 'environment-faces.zip']);
     // The faces come in one zip (a browser starts about ten downloads at once), read back by fflate.
@@ -262,5 +262,21 @@ describe('app helpers', () => {
     expect(Array.from(zipped['specular-px-half.exr'].slice(0, 4))).toEqual([0x76, 0x2f, 0x31, 0x01]);
     expect(new TextDecoder().decode(faces.files.find((f) => f.name === 'blender-world.py')!.bytes)).toContain('"specular-half.exr"');
     expect(Array.from(faces.files[0].bytes.slice(0, 4))).toEqual([0x76, 0x2f, 0x31, 0x01]); // OpenEXR magic
+    // As one download: <design>-lighting.zip holds every file above, the faces among them, byte for byte.
+    const one = await environmentFiles({ sh: diffuse, diffuse }, specular, { width: 64, layout: 'faces', format: 'exr-half', coupled: false, packaging: 'zip', design: 'my: sphere/2' });
+    expect(one.files.map((f) => f.name)).toEqual(['my- sphere-2-lighting.zip']);
+    const inside = unzipSync(one.files[0].bytes);
+    expect(Object.keys(inside)).toEqual([...names.slice(0, 8), ...Object.keys(zipped)]);
+    for (const file of faces.files.slice(0, 8)) expect(inside[file.name]).toEqual(file.bytes);
+    for (const [name, bytes] of Object.entries(zipped)) expect(inside[name]).toEqual(bytes);
+  });
+
+  test("a design's name as a file name keeps letters and drops what a file system refuses", () => {
+    expect(designFileName('bunny')).toBe('bunny');
+    expect(designFileName('demosthenes-low-res')).toBe('demosthenes-low-res');
+    expect(designFileName('a/b\\c:d*e?f"g<h>i|j')).toBe('a-b-c-d-e-f-g-h-i-j');
+    expect(designFileName('..hidden.')).toBe('hidden');
+    expect(designFileName('\u0007')).toBe('design');
+    expect(designFileName('Büste (Demosthenes)')).toBe('Büste (Demosthenes)');
   });
 });

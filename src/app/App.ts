@@ -11,7 +11,7 @@ import { pathTracerMaterial } from '../render/pathTracerMaterial.ts';
 import type { SurfaceHit } from '../render/SurfacePicker.ts';
 import { Viewport } from '../render/Viewport.ts';
 import { installDebugHook } from './debugHook.ts';
-import type { DesignEdit } from './DesignDocument.ts';
+import type { DesignEdit, DesignSteps } from './DesignDocument.ts';
 import { DocumentEditor } from './DocumentEditor.ts';
 import { DesignEngine } from './DesignEngine.ts';
 import type { DesignState } from './DesignState.ts';
@@ -21,7 +21,6 @@ import { bindKeys } from './keyboard.ts';
 import { Painting } from './Painting.ts';
 import { PathTracedMode } from './PathTracedMode.ts';
 import { readPrefs, writePrefs, type Prefs } from './prefs.ts';
-import { withAngle } from './rotationFields.ts';
 import { RotationController } from './RotationController.ts';
 import { renamed, strokeUi, withHidden } from './strokeUi.ts';
 import { StrokeSelection } from './StrokeSelection.ts';
@@ -76,7 +75,7 @@ export class App {
     const { ui, status, viewport, engine } = this;
     this.prefs = readPrefs({
       brushColor: ui.brushColor.value, brushIntensity: 1, brushRadius: Number(ui.brushRadius.value), exposure: 0,
-      immediate: true, showStrokes: true, showPanorama: false, showCross: false,
+      immediate: true, showStrokes: true, showPanorama: false, showCross: false, shownPart: 'environment',
     });
     const editor = new DocumentEditor(engine, status, () => this.prefs.immediate);
     this.editor = editor;
@@ -128,11 +127,9 @@ export class App {
       },
       brushColor: (hex, phase) => this.selection.brushInput({ hex }, phase),
       brushIntensity: (intensity, phase) => this.selection.brushInput({ intensity }, phase),
-      rotationAngle: (axis, degrees) => {
-        const current = this.editor.state;
-        if (current) this.rotationControl.edit(withAngle(current.session.rotation, axis, degrees));
-      },
+      rotation: (rotation) => this.rotationControl.edit(rotation),
       resetRotation: () => this.rotationControl.edit([...IDENTITY_QUATERNION]),
+      refused: (message) => status.error(message),
     });
     this.rotationControl = new RotationController({
       status, engine, panel: this.panel, viewport, viewportWrap: ui.viewportWrap, state, pick, commit,
@@ -148,14 +145,14 @@ export class App {
     this.lifecycle = new TabLifecycle({
       status, files: this.files, statusMessage: ui.statusMessage, viewportWrap: ui.viewportWrap, defaultSamples: samplesFromUrl(),
       busy: () => this.busy,
-      open: (opened, { restorePose }) => this.open(opened, restorePose),
+      open: (opened, { restorePose, steps }) => this.open(opened, restorePose, steps),
     });
 
     editor.on('changed', (changed) => {
       this.strokeList.show(changed.session.strokes);
       ui.undo.disabled = !editor.canUndo;
       ui.redo.disabled = !editor.canRedo;
-      this.lifecycle.save(changed);
+      this.lifecycle.save(changed, editor.steps);
     });
     editor.on('shown', (shown) => {
       this.pathTraced.changed('view'); // (a new model or material; a solve says the environment)
@@ -195,10 +192,10 @@ export class App {
   }
 
   /** A design replaces the document and is shown solved, the camera where it last was on this model if `restorePose`. */
-  private async open(state: DesignState, restorePose: boolean): Promise<void> {
+  private async open(state: DesignState, restorePose: boolean, steps: DesignSteps | null): Promise<void> {
     this.selection.select(null);
     const pose = restorePose && this.prefs.camera?.model === state.session.mesh ? this.prefs.camera.pose : null;
-    const shown = this.editor.open(state, !pose);
+    const shown = this.editor.open(state, !pose, steps ?? undefined);
     if (pose) this.viewport.setPose(pose);
     await shown;
   }

@@ -31,6 +31,12 @@ export type DesignEdit =
   /** Another model, or a session opened from a file: the whole state at once. */
   | { kind: 'replace'; state: DesignState };
 
+/** Undo's states (oldest first) and Redo's (nearest first) around the current one. */
+export interface DesignSteps {
+  past: readonly DesignState[];
+  future: readonly DesignState[];
+}
+
 export class DesignEditError extends Error {
   constructor(reason: string) {
     super(`design edit: ${reason}`);
@@ -106,8 +112,14 @@ export function applyEdit(state: DesignState, edit: DesignEdit): DesignState {
 export class DesignDocument {
   private readonly history: History<DesignState>;
 
-  constructor(initial: DesignState) {
-    this.history = new History(initial, Infinity);
+  /** `steps`: a history kept from before (a reload), oldest first / nearest redo first. */
+  constructor(initial: DesignState, steps?: DesignSteps) {
+    this.history = new History(initial, Infinity, steps);
+  }
+
+  /** The states Undo steps back to (oldest first) and Redo forward to (nearest first). */
+  get steps(): DesignSteps {
+    return this.history.steps;
   }
 
   /** The current state (model and session). */

@@ -45,6 +45,7 @@ import { SpecularEngine, mergeTargets, type CoupledSolveReport, type SpecularSol
 import { CoupledSolver } from '../core/design/coupledSolve.ts';
 import { isCoupled } from '../core/formats/Session.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
+import type { EnvironmentParts } from '../core/export/environmentImages.ts';
 
 /** A step that failed: the transfer has its own event; these are the rest. */
 export type EngineFailure = { step: 'solve' | 'specular solve' | 'material' | 'preview transfer'; message: string };
@@ -333,6 +334,18 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
       lighting: this.lighting, paintedVertices: this.design!.paintedVertexCount, milliseconds, diffuse: true,
       specular: { lighting: coupled.specular, milliseconds },
     });
+  }
+
+  /**
+   * The environment shown, in Export's two parts: the SH part (frameSH turned by the rotation)
+   * and the lights. (Export itself solves afresh, exportLighting; the two agree once a stroke ends.)
+   */
+  get shownEnvironment(): EnvironmentParts {
+    const { state, specularLighting: lights } = this;
+    return {
+      sh: state ? rotated(this.frameSH, state.session.rotation) : this.lighting,
+      specular: lights ? { cube: lights.cube, rotation: lights.rotation } : null,
+    };
   }
 
   /**

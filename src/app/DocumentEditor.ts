@@ -7,7 +7,7 @@
 //   'previewed' (DesignState) a live state is on screen (its strokes may differ from the document's).
 
 import type { Stroke } from '../core/formats/Session.ts';
-import { DesignDocument, type DesignEdit } from './DesignDocument.ts';
+import { DesignDocument, type DesignEdit, type DesignSteps } from './DesignDocument.ts';
 import type { DesignEngine } from './DesignEngine.ts';
 import type { DesignState } from './DesignState.ts';
 import { Emitter } from './Emitter.ts';
@@ -54,9 +54,17 @@ export class DocumentEditor extends Emitter<DocumentEditorEvents> {
     return this.doc?.canRedo ?? false;
   }
 
-  /** A design replaces the document (a fresh history) and is shown solved; `frame`: the camera frames the model. */
-  open(state: DesignState, frame: boolean): Promise<void> {
-    this.doc = new DesignDocument(state);
+  /** Undo's and Redo's states around the current one. */
+  get steps(): DesignSteps {
+    return this.doc?.steps ?? { past: [], future: [] };
+  }
+
+  /**
+   * A design replaces the document, with the history `steps` kept from before (else a fresh one),
+   * and is shown solved; `frame`: the camera frames the model.
+   */
+  open(state: DesignState, frame: boolean, steps?: DesignSteps): Promise<void> {
+    this.doc = new DesignDocument(state, steps);
     return this.show(state, { solve: true, frame });
   }
 

@@ -10,6 +10,7 @@ import type { DesignEngine } from './DesignEngine.ts';
 import type { DesignState } from './DesignState.ts';
 import { environmentFiles, type OutputFile } from './environmentExport.ts';
 import { EXPORT_WIDTH, download } from './files.ts';
+import { modelName } from './sessionLoading.ts';
 import type { PathTracedMode } from './PathTracedMode.ts';
 import { renderFiles } from './renderExport.ts';
 import type { StatusBar } from './ui/StatusBar.ts';
@@ -19,7 +20,7 @@ export interface ExportActionsHost {
   readonly status: StatusBar;
   readonly engine: DesignEngine;
   readonly pathTraced: PathTracedMode;
-  readonly controls: { exportLayout: HTMLSelectElement; exportFormat: HTMLSelectElement };
+  readonly controls: { exportLayout: HTMLSelectElement; exportFormat: HTMLSelectElement; exportPackaging: HTMLSelectElement };
   state(): DesignState | null;
   exposure(): number;
 }
@@ -41,14 +42,18 @@ export class ExportActions {
     status.show(`Exporting the environment (${FORMAT_NAME[format]}${layout === 'latlong' ? '' : `, with the ${layout === 'cross' ? 'vertical cross' : 'six faces'}`})…`);
     try {
       const { sh, diffuse, specular } = engine.exportLighting();
-      const solver = this.host.state()?.session.solver;
-      const coupled = solver ? isCoupled(solver) : true;
-      const { files, clamped } = await environmentFiles({ sh, diffuse }, specular, { width: EXPORT_WIDTH, layout, format, coupled });
+      const state = this.host.state();
+      const coupled = state ? isCoupled(state.session.solver) : true;
+      const packaging = controls.exportPackaging.value === 'files' ? 'files' : 'zip';
+      const design = state ? modelName(state.model.ref) : 'design';
+      const { files, clamped } = await environmentFiles({ sh, diffuse }, specular, { width: EXPORT_WIDTH, layout, format, coupled, packaging, design });
       downloadAll(files);
       const lights = specular?.lightCount ?? 0;
       const images = files.filter((f) => f.type.startsWith('image/')).length;
       const zip = files.find((f) => f.name.endsWith('.zip'));
-      status.show(`Exported ${files[0].name} (diffuse + ${plural(lights, 'specular light')}) and ${files.length - 1} more: ${images} images, lighting.json (${engine.lighting.bands} bands), SH snippets, blender-world.py${zip ? ` and ${zip.name}` : ''}` +
+      const what = `the environment (diffuse + ${plural(lights, 'specular light')}), its diffuse and specular parts, lighting.json (${engine.lighting.bands} bands), SH snippets and blender-world.py`;
+      status.show((packaging === 'zip' ? `Exported ${files[0].name}: ${what}${layout === 'latlong' ? '' : `, and the ${layout === 'cross' ? 'vertical cross' : 'six faces'}`}` :
+        `Exported ${files[0].name} (diffuse + ${plural(lights, 'specular light')}) and ${files.length - 1} more: ${images} images, lighting.json (${engine.lighting.bands} bands), SH snippets, blender-world.py${zip ? ` and ${zip.name}` : ''}`) +
         `${clamped > 0 ? `; ${clamped} channel values above 65504 are clamped in the half-float files (EXR float keeps them)` : ''}` +
         `${engine.stale ? ': the light shown is out of date, press Solve and export again for the latest strokes' : ''}.`);
     } catch (error) {

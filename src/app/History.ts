@@ -9,7 +9,17 @@ export class History<T> {
   constructor(
     private present: T,
     private readonly limit = Infinity,
-  ) {}
+    /** Steps kept from before (oldest first), and undone steps to redo (nearest first). */
+    steps: { past: readonly T[]; future: readonly T[] } = { past: [], future: [] },
+  ) {
+    this.past.push(...steps.past.slice(Math.max(0, steps.past.length - limit)));
+    this.future.push(...[...steps.future].reverse());
+  }
+
+  /** The states Undo steps back to (oldest first) and Redo forward to (nearest first). */
+  get steps(): { past: readonly T[]; future: readonly T[] } {
+    return { past: [...this.past], future: [...this.future].reverse() };
+  }
 
   get current(): T {
     return this.present;

@@ -1,10 +1,14 @@
 // A tab's design from opening to closing: which design the tab opens on (?session=URL, else the
 // tab's own autosave or one no other tab has open, tabOpening.ts, else the bundled bunny), what it
 // says about it, autosaving every change into the tab's own slot (TabAutosave.ts) with its health
-// shown, and the notice offering the autosaved designs no tab has open, one of which Restore
-// brings into this tab (the design the tab had stays autosaved).
+// shown — and its undo history a moment later (historyAutosave.ts), so a reload can still undo —
+// and the notice offering the autosaved designs no tab has open, one of which Restore brings into
+// this tab (the design the tab had stays autosaved).
 
+import { loadHistory, saveHistory } from './autosave.ts';
+import type { DesignSteps } from './DesignDocument.ts';
 import type { DesignState } from './DesignState.ts';
+import { SessionTexts, historyRecord, restoredSteps } from './historyAutosave.ts';
 import type { FileActions } from './FileActions.ts';
 import { describeDesign } from './recentDesigns.ts';
 import { defaultState, restoreAutosave, stateFromSessionUrl } from './sessionLoading.ts';
@@ -27,9 +31,15 @@ export interface TabLifecycleHost {
   readonly defaultSamples: number;
   /** A drag or a stroke holds the design: no other design may replace it now. */
   busy(): boolean;
-  /** Makes `state` the document's and shows it, solved; `restorePose`: the camera where it last was on this model. */
-  open(state: DesignState, options: { restorePose: boolean }): Promise<void>;
+  /**
+   * Makes `state` the document's, with the undo history `steps` kept from before, and shows it
+   * solved; `restorePose`: the camera where it last was on this model.
+   */
+  open(state: DesignState, options: { restorePose: boolean; steps: DesignSteps | null }): Promise<void>;
 }
+
+/** The history is written this long after the last change (the design at once). */
+const HISTORY_DELAY_MS = 800;
 
 type Notice = { text: string; error: boolean };
 
@@ -51,6 +61,10 @@ export class TabLifecycle {
   private readonly recovery: RecoveryNotice;
   private readonly autosaveIndicator: AutosaveIndicator;
   private readonly host: TabLifecycleHost;
+  private readonly texts = new SessionTexts();
+  /** The history write waiting for the changes to pause, and its timer. */
+  private historyWrite: (() => void) | null = null;
+  private historyTimer: ReturnType<typeof setTimeout> | null = null;
 
   constructor(host: TabLifecycleHost) {
     this.host = host;
@@ -60,7 +74,9 @@ export class TabLifecycle {
     // Back in this tab: designs other tabs had open may have been closed meanwhile.
     document.addEventListener('visibilitychange', () => {
       if (document.visibilityState === 'visible') void this.refreshRecovery();
+      else this.flushHistory(); // (the tab may be closed or discarded next)
     });
+    window.addEventListener('pagehide', () => this.flushHistory());
   }
 
   /** Opens `?session=URL`, else this tab's autosaved design (tabOpening.ts), else the bunny under the default light. */
@@ -86,9 +102,14 @@ export class TabLifecycle {
     const tab = new TabAutosave(this.presence, opening.slot);
     this.tab = tab;
     this.listenTo(tab);
+    let steps: DesignSteps | null = null;
     if (!initial && opening.slot.text !== null) {
       const restored = await restoreAutosave(opening.slot.text, opening.slot.model);
-      if (restored.kind === 'state') initial = restored.state;
+      if (restored.kind === 'state') {
+        initial = restored.state;
+        // A copy of a design open in another tab comes with that design's history.
+        steps = await this.historyOf(opening.kind === 'copy' ? opening.from : opening.slot.id, initial, opening.slot.text);
+      }
       else if (restored.kind === 'pending') {
         host.files.pending = restored.pending;
         notice ??= { text: restored.message, error: false };
@@ -103,16 +124,38 @@ export class TabLifecycle {
     const saved = initial === null || (!fromUrl && opening.kind !== 'copy');
     initial ??= defaultState(host.defaultSamples);
     tab.begin(initial, { saved, model: opening.slot.model });
-    await host.open(initial, { restorePose: true });
+    await host.open(initial, { restorePose: true, steps });
     // After the engine's own "ready", so that it is what the status bar says.
     if (notice?.error) host.status.error(notice.text);
     else if (notice) host.status.show(notice.text);
     void tab.prune().finally(() => this.refreshRecovery());
   }
 
-  /** Into this tab's own slot; failures are said once, by its 'health' events. */
-  save(state: DesignState): void {
-    this.tab?.save(state);
+  /**
+   * `state` into this tab's own slot (failures are said once, by its 'health' events), and, once
+   * the changes pause, its undo history `steps`.
+   */
+  save(state: DesignState, steps: DesignSteps): void {
+    const tab = this.tab;
+    if (!tab) return;
+    tab.save(state);
+    this.historyWrite = () => void saveHistory(tab.id, historyRecord(state, steps, this.texts)).catch(() => undefined); // (Undo in this tab still works)
+    if (this.historyTimer !== null) clearTimeout(this.historyTimer);
+    this.historyTimer = setTimeout(() => this.flushHistory(), HISTORY_DELAY_MS);
+  }
+
+  private flushHistory(): void {
+    if (this.historyTimer !== null) clearTimeout(this.historyTimer);
+    this.historyTimer = null;
+    const write = this.historyWrite;
+    this.historyWrite = null;
+    write?.();
+  }
+
+  /** The undo history kept for design `id` around `state` (autosaved as `text`), or null. */
+  private async historyOf(id: string, state: DesignState, text: string): Promise<DesignSteps | null> {
+    const record = await loadHistory(id);
+    return record && restoredSteps(record, state, text);
   }
 
   private listenTo(tab: TabAutosave): void {
@@ -152,9 +195,11 @@ export class TabLifecycle {
       return;
     }
     const what = slot.info ? describeDesign(slot.info) : plural(restored.state.session.strokes.length, 'stroke');
+    const steps = await this.historyOf(slot.id, restored.state, slot.text);
+    this.flushHistory(); // (this tab's design, into its own slot, before the tab takes another)
     tab.adopt(slot, restored.state);
     host.files.pending = null;
-    await host.open(restored.state, { restorePose: false });
+    await host.open(restored.state, { restorePose: false, steps });
     host.status.show(`Restored ${what}. The design this tab had stays autosaved in this browser.`);
     void this.refreshRecovery();
   }

@@ -3,8 +3,9 @@
 // wrote it and when (`…:design-info:ID`, recentDesigns.ts). The tab's design id is in
 // sessionStorage, so a reload of the same tab finds its slot again. The bytes of a model the user
 // opened are in IndexedDB (too big for localStorage) under a key made once per opened model and
-// never rewritten, so two tabs never overwrite each other's model. View preferences (exposure,
-// brush, camera) are kept beside the designs, shared by all tabs.
+// never rewritten, so two tabs never overwrite each other's model. A design's undo history is in
+// IndexedDB too (`histories`, under the design's id; historyAutosave.ts), removed with the design.
+// View preferences (exposure, brush, camera) are kept beside the designs, shared by all tabs.
 //
 // Writes throw what the browser throws (QuotaExceededError, SecurityError in a locked-down
 // window): the caller tells the user. Reads answer null when there is nothing readable.
@@ -23,6 +24,7 @@ export const UNREADABLE_KEY = `${PREFIX}unreadable-design`;
 export const TAB_DESIGN_KEY = `${PREFIX}tab-design`;
 const DB_NAME = 'illumination-brush-app';
 const STORE = 'models';
+const HISTORIES = 'histories';
 /** The model the single-slot autosave kept. */
 export const LEGACY_MODEL_KEY = 'current';
 
@@ -75,6 +77,7 @@ export function writeDesign(info: DesignInfo, text: string): void {
 export function removeDesign(id: string): void {
   remove(designKey(id));
   remove(designInfoKey(id));
+  void deleteHistory(id).catch(() => undefined); // (a history left behind is only unused space)
 }
 
 /**
@@ -148,20 +151,24 @@ export function loadPrefs(): Record<string, unknown> {
 
 function openDb(): Promise<IDBDatabase> {
   return new Promise((resolve, reject) => {
-    const request = indexedDB.open(DB_NAME, 1);
-    request.onupgradeneeded = () => request.result.createObjectStore(STORE);
+    const request = indexedDB.open(DB_NAME, 2);
+    request.onupgradeneeded = () => {
+      const db = request.result;
+      if (!db.objectStoreNames.contains(STORE)) db.createObjectStore(STORE);
+      if (!db.objectStoreNames.contains(HISTORIES)) db.createObjectStore(HISTORIES);
+    };
     request.onsuccess = () => resolve(request.result);
     request.onerror = () => reject(request.error ?? new Error('autosave: cannot open IndexedDB'));
     request.onblocked = () => reject(new Error('autosave: IndexedDB is blocked by another tab'));
   });
 }
 
-async function withStore<R>(mode: IDBTransactionMode, use: (store: IDBObjectStore) => IDBRequest<R>): Promise<R> {
+async function withStore<R>(mode: IDBTransactionMode, use: (store: IDBObjectStore) => IDBRequest<R>, name = STORE): Promise<R> {
   const db = await openDb();
   try {
     return await new Promise<R>((resolve, reject) => {
-      const transaction = db.transaction(STORE, mode);
-      const request = use(transaction.objectStore(STORE));
+      const transaction = db.transaction(name, mode);
+      const request = use(transaction.objectStore(name));
       let result: R;
       request.onsuccess = () => (result = request.result);
       // A write counts once it is committed, not when the request succeeds.
@@ -194,4 +201,32 @@ export async function modelKeys(): Promise<string[]> {
 
 export async function deleteModel(key: string): Promise<void> {
   await withStore('readwrite', (store) => store.delete(key));
+}
+
+/** A design's undo history as session texts (historyAutosave.ts). */
+export interface StoredHistory {
+  /** The model every state is painted on (its ref). */
+  model: string;
+  /** The state the history was written at; `past` leads to it, `future` (nearest first) away from it. */
+  present: string;
+  past: string[];
+  future: string[];
+}
+
+export async function saveHistory(id: string, history: StoredHistory): Promise<void> {
+  await withStore('readwrite', (store) => store.put(history, id), HISTORIES);
+}
+
+export async function loadHistory(id: string): Promise<StoredHistory | null> {
+  try {
+    const value = (await withStore('readonly', (store) => store.get(id), HISTORIES)) as StoredHistory | undefined;
+    const texts = (v: unknown) => Array.isArray(v) && v.every((t) => typeof t === 'string');
+    return value && typeof value.model === 'string' && typeof value.present === 'string' && texts(value.past) && texts(value.future) ? value : null;
+  } catch {
+    return null;
+  }
+}
+
+export async function deleteHistory(id: string): Promise<void> {
+  await withStore('readwrite', (store) => store.delete(id), HISTORIES);
 }

@@ -1,9 +1,12 @@
 // The environment as files, from the app (docs/exports.md; made as the command line makes them,
 // src/cli/solveCommand.ts): environment, diffuse (the SH part) and specular (the lights) as
 // lat-long maps in the chosen format; lighting.json, the SH of the whole diffuse light; the host
-// files (SH snippets, Blender world script); and, when a cube layout is chosen, its images in one
-// zip (environment-cross.zip, environment-faces.zip) — a browser lets a page start about ten
-// downloads at once, and six faces of three parts are eighteen.
+// files (SH snippets, Blender world script); and, when a cube layout is chosen, its images. As
+// one download by default: `<design>-lighting.zip` holding them all (named after the design, so
+// two designs' exports do not overwrite each other in a downloads folder); or, on request, as
+// separate files with the cube layout's images in one zip (environment-cross.zip,
+// environment-faces.zip) — a browser lets a page start about ten downloads at once, and six faces
+// of three parts are eighteen.
 
 import { lightingFile } from '../core/formats/outputFiles.ts';
 import type { DesignLighting } from '../core/design/DesignLighting.ts';
@@ -19,6 +22,8 @@ export interface OutputFile {
   type: string;
 }
 
+export type ExportPackaging = 'zip' | 'files';
+
 export interface ExportChoice {
   /** Lat-long width (the height is half). */
   width: number;
@@ -27,7 +32,23 @@ export interface ExportChoice {
   format: ImageFormat;
   /** Whether the solve is coupled (one environment) — the Blender script's wiring. */
   coupled: boolean;
+  /** One zip named after `design` (the app's default), or the files one by one. */
+  packaging: ExportPackaging;
+  /** The design's name, for the zip's: "bunny" → bunny-lighting.zip. */
+  design: string;
 }
+
+/** A design's name as a file name: path separators, control and reserved characters become "-". */
+export function designFileName(name: string): string {
+  // eslint-disable-next-line no-control-regex
+  const safe = name.replace(/[\u0000-\u001f<>:"/\\|?*]+/g, '-').replace(/^[.\s-]+|[.\s-]+$/g, '');
+  return safe || 'design';
+}
+
+// (the images are compressed already, or RLE: stored, not deflated again; text is deflated)
+const zipEntry = (file: OutputFile): [Uint8Array, { level: 0 | 6 }] => [file.bytes, { level: file.type.startsWith('image/') ? 0 : 6 }];
+const zipOf = (name: string, files: OutputFile[]): OutputFile =>
+  ({ name, bytes: zipSync(Object.fromEntries(files.map((f) => [f.name, zipEntry(f)]))) as Uint8Array<ArrayBuffer>, type: 'application/zip' });
 
 const IMAGE_TYPE: Record<ImageFormat, string> = { hdr: 'image/vnd.radiance', exr: 'image/x-exr', 'exr-half': 'image/x-exr' };
 const textFile = (name: string, text: string, type: string): OutputFile =>
@@ -53,10 +74,8 @@ export async function environmentFiles(parts: { sh: DesignLighting; diffuse: Des
   const files = await images('latlong');
   files.push(textFile('lighting.json', JSON.stringify(lightingFile(parts.diffuse), null, 2) + '\n', 'application/json'));
   for (const { name, text, type } of hostFiles(parts.diffuse, { coupled: choice.coupled, format: choice.format })) files.push(textFile(name, text, type));
-  if (choice.layout !== 'latlong') {
-    // (the images are compressed already, or RLE: stored, not deflated again)
-    const entries = Object.fromEntries((await images(choice.layout)).map((f) => [f.name, [f.bytes, { level: 0 }] as [Uint8Array, { level: 0 }]]));
-    files.push({ name: `environment-${choice.layout}.zip`, bytes: zipSync(entries) as Uint8Array<ArrayBuffer>, type: 'application/zip' });
-  }
+  const layoutFiles = choice.layout === 'latlong' ? [] : await images(choice.layout);
+  if (choice.packaging === 'zip') return { files: [zipOf(`${designFileName(choice.design)}-lighting.zip`, [...files, ...layoutFiles])], clamped };
+  if (layoutFiles.length > 0) files.push(zipOf(`environment-${choice.layout}.zip`, layoutFiles));
   return { files, clamped };
 }

@@ -3,6 +3,7 @@
 
 import type { CameraPose } from '../render/Viewport.ts';
 import { loadPrefs, savePrefs } from './autosave.ts';
+import type { EnvironmentPart } from '../core/export/environmentImages.ts';
 
 export interface Prefs {
   brushColor: string;
@@ -15,6 +16,8 @@ export interface Prefs {
   showPanorama: boolean;
   /** The specular cube as a vertical cross in the panel. */
   showCross: boolean;
+  /** Which of the exported environment's parts the panorama and the cross show. */
+  shownPart: EnvironmentPart;
   /** The last camera, and the session mesh it looked at. */
   camera?: { model: string; pose: CameraPose };
 }
@@ -37,6 +40,7 @@ export function readPrefs(defaults: Prefs): Prefs {
     showStrokes: take('showStrokes', isBool),
     showPanorama: take('showPanorama', isBool),
     showCross: take('showCross', isBool),
+    shownPart: take('shownPart', (v) => v === 'environment' || v === 'diffuse' || v === 'specular'),
     camera: camera && typeof camera.model === 'string' && isVec3(camera.pose?.position) && isVec3(camera.pose?.target) ? camera : undefined,
   };
 }

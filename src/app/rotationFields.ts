@@ -1,7 +1,8 @@
 // The lighting rotation as the panel's Yaw / Pitch / Roll fields show it: degrees of the core's
 // intrinsic Y-X-Z angles (src/core/rotation/quaternion.ts: yaw about +Y, pitch about +X, roll
-// about +Z). Editing one field keeps the other two angles exactly as the rotation has them (not
-// as rounded on screen), so typing a yaw never nudges the pitch or roll.
+// about +Z). Editing one field keeps the other two angles exactly as the fields hold them (not as
+// rounded on screen), so typing a yaw never nudges the pitch or roll; and the fields keep what
+// was typed (pitch 120 stays 120, not the canonical yaw 180, pitch 60, roll 180 of the same turn).
 
 import type { Quaternion } from '../core/math/geometry.ts';
 import { canonicalRotation, quaternionFromYawPitchRoll, yawPitchRollFromQuaternion } from '../core/rotation/quaternion.ts';
@@ -19,12 +20,19 @@ export function anglesInDegrees(q: Quaternion): [number, number, number] {
   return [yaw * DEGREES, pitch * DEGREES, roll * DEGREES];
 }
 
+/** The canonical rotation of [yaw, pitch, roll] in degrees (any values: pitch 120 is a valid angle). */
+export function rotationFromDegrees(degrees: readonly [number, number, number]): Quaternion {
+  degrees.forEach((d, k) => {
+    if (!Number.isFinite(d)) throw new RangeError(`rotation: ${ROTATION_AXES[k]} must be a finite number of degrees, got ${d}`);
+  });
+  return canonicalRotation(quaternionFromYawPitchRoll(degrees[0] / DEGREES, degrees[1] / DEGREES, degrees[2] / DEGREES));
+}
+
 /** q with one angle replaced by `degrees` (the other two kept exactly), canonical. */
 export function withAngle(q: Quaternion, axis: RotationAxis, degrees: number): Quaternion {
-  if (!Number.isFinite(degrees)) throw new RangeError(`rotation: ${axis} must be a finite number of degrees, got ${degrees}`);
-  const angles = yawPitchRollFromQuaternion(q);
-  angles[ROTATION_AXES.indexOf(axis)] = degrees / DEGREES;
-  return canonicalRotation(quaternionFromYawPitchRoll(angles[0], angles[1], angles[2]));
+  const angles = anglesInDegrees(q);
+  angles[ROTATION_AXES.indexOf(axis)] = degrees;
+  return rotationFromDegrees(angles);
 }
 
 /** Whether two rotations are written the same (an edit that changes nothing records nothing). */

@@ -18,6 +18,12 @@ export interface PendingSession {
   fileName: string;
 }
 
+/** A model's name for people and file names: "bunny" for the built-in bunny, "bust" for models/bust.obj. */
+export function modelName(ref: string): string {
+  const name = ref.startsWith(BUILTIN_PREFIX) ? ref.slice(BUILTIN_PREFIX.length) : baseName(ref);
+  return name.replace(/\.[a-z0-9]+$/i, '') || name;
+}
+
 export function builtinModel(ref: string): LoadedModel {
   return { ref, mesh: builtinMesh(ref.slice(BUILTIN_PREFIX.length)) };
 }

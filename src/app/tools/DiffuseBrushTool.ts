@@ -11,6 +11,7 @@ import type { Stroke } from '../../core/formats/Session.ts';
 import type { Quaternion, Vec3 } from '../../core/math/geometry.ts';
 import type { SurfaceHit } from '../../render/SurfacePicker.ts';
 import { FrameBatch } from '../../render/FrameBatch.ts';
+import { CapturedPointer } from './PointerDrag.ts';
 
 export interface BrushHost {
   /** Why painting is impossible right now, or null. */
@@ -40,7 +41,7 @@ const MIN_SPACING = 0.25;
 export class DiffuseBrushTool {
   active = true;
   private stroke: Stroke | null = null;
-  private pointerId = -1;
+  private readonly pointer: CapturedPointer;
   private last: { x: number; y: number } | null = null;
   private lastPosition: SurfaceHit['position'] | null = null;
   /** Once a frame: the stroke so far to the host (when it grew), and the hover outline. */
@@ -53,6 +54,7 @@ export class DiffuseBrushTool {
     private readonly canvas: HTMLCanvasElement,
     private readonly host: BrushHost,
   ) {
+    this.pointer = new CapturedPointer(canvas);
     container.addEventListener('pointerdown', (e) => this.down(e), { capture: true });
     container.addEventListener('pointermove', (e) => this.move(e), { capture: true });
     container.addEventListener('pointerup', (e) => this.up(e), { capture: true });
@@ -76,8 +78,7 @@ export class DiffuseBrushTool {
     this.stroke = { id: this.host.newStrokeId(), kind: 'diffuse', color: this.host.color(), path: [], radius: this.host.radius() };
     const rotation = this.host.rotation();
     if (rotation) this.stroke.rotation = rotation;
-    this.pointerId = e.pointerId;
-    this.canvas.setPointerCapture(e.pointerId);
+    this.pointer.capture(e);
     this.last = null;
     this.lastPosition = null;
     this.addPosition(e.clientX, e.clientY);
@@ -89,19 +90,19 @@ export class DiffuseBrushTool {
       if (this.active && e.buttons === 0) this.queueHover(e);
       return;
     }
-    if (e.pointerId !== this.pointerId) return;
+    if (!this.pointer.owns(e)) return;
     e.stopPropagation();
     const events = typeof e.getCoalescedEvents === 'function' ? e.getCoalescedEvents() : [];
     for (const c of events.length ? events : [e]) this.addPosition(c.clientX, c.clientY);
   }
 
   private up(e: PointerEvent): void {
-    if (!this.stroke || e.pointerId !== this.pointerId) return;
+    if (!this.stroke || !this.pointer.owns(e)) return;
     e.stopPropagation();
     if (e.type === 'pointerup') this.addPosition(e.clientX, e.clientY);
     const stroke = this.stroke;
     this.stroke = null;
-    if (this.canvas.hasPointerCapture(e.pointerId)) this.canvas.releasePointerCapture(e.pointerId);
+    this.pointer.release();
     if (this.dirty) this.flush(stroke);
     this.host.strokeEnded(stroke.path!.length > 0 ? { ...stroke, path: stroke.path!.slice() } : null, 'missed');
   }

@@ -9,6 +9,7 @@
 
 import type { SurfaceHit } from '../../render/SurfacePicker.ts';
 import { FrameBatch } from '../../render/FrameBatch.ts';
+import { CapturedPointer } from './PointerDrag.ts';
 
 export interface SelectHost {
   pick(clientX: number, clientY: number): SurfaceHit | null;
@@ -27,9 +28,10 @@ export interface SelectHost {
 /** Pointer travel (CSS px) that turns a press into a drag. */
 const DRAG_THRESHOLD_PX = 4;
 
+/** A press on a stroke (captured), its drag (captured), or a press beside every stroke (left to the camera). */
 type Gesture =
-  | { kind: 'pressed'; id: string; hit: SurfaceHit; x: number; y: number; pointerId: number }
-  | { kind: 'dragging'; pointerId: number; x: number; y: number }
+  | { kind: 'pressed'; id: string; hit: SurfaceHit; x: number; y: number }
+  | { kind: 'dragging'; x: number; y: number }
   | { kind: 'background'; x: number; y: number; pointerId: number };
 
 export class SelectStrokeTool {
@@ -39,12 +41,14 @@ export class SelectStrokeTool {
   private readonly frame = new FrameBatch(() => this.onFrame());
   private moved = false;
   private hoverEvent: PointerEvent | null = null;
+  private readonly pointer: CapturedPointer;
 
   constructor(
     container: HTMLElement,
     private readonly canvas: HTMLCanvasElement,
     private readonly host: SelectHost,
   ) {
+    this.pointer = new CapturedPointer(canvas);
     container.addEventListener('pointerdown', (e) => this.down(e), { capture: true });
     container.addEventListener('pointermove', (e) => this.move(e), { capture: true });
     container.addEventListener('pointerup', (e) => this.up(e, true), { capture: true });
@@ -59,9 +63,8 @@ export class SelectStrokeTool {
   /** Esc during a drag: the stroke goes back to where it was. */
   cancel(): boolean {
     if (this.gesture?.kind !== 'dragging') return false;
-    const { pointerId } = this.gesture;
     this.gesture = null;
-    if (this.canvas.hasPointerCapture(pointerId)) this.canvas.releasePointerCapture(pointerId);
+    this.pointer.release();
     this.host.dragEnd(false);
     return true;
   }
@@ -79,8 +82,8 @@ export class SelectStrokeTool {
     e.stopPropagation();
     e.preventDefault();
     this.host.select(id);
-    this.gesture = { kind: 'pressed', id, hit, x: e.clientX, y: e.clientY, pointerId: e.pointerId };
-    this.canvas.setPointerCapture(e.pointerId);
+    this.gesture = { kind: 'pressed', id, hit, x: e.clientX, y: e.clientY };
+    this.pointer.capture(e);
   }
 
   private move(e: PointerEvent): void {
@@ -89,16 +92,16 @@ export class SelectStrokeTool {
       if (this.active && e.buttons === 0 && e.target === this.canvas) this.queueHover(e);
       return;
     }
-    if (e.pointerId !== g.pointerId || g.kind === 'background') return;
+    if (g.kind === 'background' || !this.pointer.owns(e)) return;
     e.stopPropagation();
     if (g.kind === 'pressed') {
       if (Math.hypot(e.clientX - g.x, e.clientY - g.y) < DRAG_THRESHOLD_PX) return;
       if (!this.host.dragStart(g.id, { hit: g.hit, clientX: g.x, clientY: g.y })) {
         this.gesture = null;
-        if (this.canvas.hasPointerCapture(e.pointerId)) this.canvas.releasePointerCapture(e.pointerId);
+        this.pointer.release();
         return;
       }
-      this.gesture = { kind: 'dragging', pointerId: g.pointerId, x: e.clientX, y: e.clientY };
+      this.gesture = { kind: 'dragging', x: e.clientX, y: e.clientY };
     } else {
       g.x = e.clientX;
       g.y = e.clientY;
@@ -109,14 +112,14 @@ export class SelectStrokeTool {
 
   private up(e: PointerEvent, released: boolean): void {
     const g = this.gesture;
-    if (!g || e.pointerId !== g.pointerId) return;
+    if (!g || (g.kind === 'background' ? e.pointerId !== g.pointerId : !this.pointer.owns(e))) return;
     this.gesture = null;
     if (g.kind === 'background') {
       if (released && Math.hypot(e.clientX - g.x, e.clientY - g.y) < DRAG_THRESHOLD_PX) this.host.select(null);
       return;
     }
     e.stopPropagation();
-    if (this.canvas.hasPointerCapture(e.pointerId)) this.canvas.releasePointerCapture(e.pointerId);
+    this.pointer.release();
     if (g.kind === 'dragging') {
       if (released) this.host.dragMove(e.clientX, e.clientY);
       this.moved = false;

@@ -3,12 +3,14 @@
 // colour and intensity go to the host, which either keeps them as preferences or, with a stroke
 // selected, recolours it: live on `input`, one undo step on `change`. The panel shows what the
 // current state says after every undo, redo or file opened. The Yaw / Pitch / Roll fields show the
-// lighting rotation (live while it is dragged) and edit it on `change`, one undo step each.
+// lighting rotation (live while it is dragged) and edit it on `change`, one undo step each; they
+// keep the angles as typed while the rotation is the one they make (rotationFields.ts), and a
+// field emptied or not a number goes back to its last value, saying why.
 
 import { isCoupled, type Session } from '../../core/formats/Session.ts';
 import type { Quaternion } from '../../core/math/geometry.ts';
 import { isIdentityQuaternion } from '../../core/rotation/quaternion.ts';
-import { ROTATION_AXES, anglesInDegrees, formatDegrees, type RotationAxis } from '../rotationFields.ts';
+import { ROTATION_AXES, anglesInDegrees, formatDegrees, rotationFromDegrees, sameRotation } from '../rotationFields.ts';
 import type { DesignEdit } from '../DesignDocument.ts';
 import { triangleCount, vertexCount } from '../../core/mesh/TriangleMesh.ts';
 import { albedoFromHex, hexFromAlbedo } from '../../core/color/colorPick.ts';
@@ -26,17 +28,22 @@ export interface PanelHandlers {
   editSession(edit: (session: Session) => DesignEdit): void;
   brushColor(hex: string, phase: EditPhase): void;
   brushIntensity(value: number, phase: EditPhase): void;
-  /** A rotation field settled on a value (degrees). */
-  rotationAngle(axis: RotationAxis, degrees: number): void;
+  /** A rotation field settled on a value: the rotation the three fields make. */
+  rotation(rotation: Quaternion): void;
   resetRotation(): void;
+  /** A field's value was refused (the message says why; the field shows its last value again). */
+  refused(message: string): void;
 }
 
+type Angles = [yaw: number, pitch: number, roll: number];
+
 export class Panel {
-  constructor(
-    private readonly ui: Controls,
-    prefs: Prefs,
-    handlers: PanelHandlers,
-  ) {
+  /** The angles the rotation fields hold (degrees, exactly: as typed, or the rotation's own) and the rotation they make. */
+  private angles: { degrees: Angles; rotation: Quaternion } | null = null;
+  private readonly ui: Controls;
+
+  constructor(ui: Controls, prefs: Prefs, handlers: PanelHandlers) {
+    this.ui = ui;
     ui.brushColor.value = prefs.brushColor;
     ui.brushIntensity.value = String(prefs.brushIntensity);
     ui.brushRadius.value = String(prefs.brushRadius);
@@ -44,6 +51,7 @@ export class Panel {
     ui.immediate.checked = prefs.immediate;
     ui.showStrokes.checked = prefs.showStrokes;
     ui.showPanorama.checked = prefs.showPanorama;
+    ui.shownPart.value = prefs.shownPart;
     this.showPrefs(prefs);
 
     const { setPref, editSession } = handlers;
@@ -56,21 +64,33 @@ export class Panel {
         if (valid) handlers.brushIntensity(value, phase);
       });
     }
-    for (const axis of ROTATION_AXES) {
-      const field = this.rotationField(axis);
+    ROTATION_AXES.forEach((axis, k) => {
+      const field = this.rotationFields[k];
       const valid = () => field.value.trim() !== '' && Number.isFinite(Number(field.value));
       field.addEventListener('input', () => field.setAttribute('aria-invalid', String(!valid())));
       field.addEventListener('change', () => {
-        field.setAttribute('aria-invalid', String(!valid()));
-        if (valid()) handlers.rotationAngle(axis, Number(field.value));
+        const held = this.angles;
+        if (!held) return;
+        if (!valid()) {
+          field.value = formatDegrees(held.degrees[k]);
+          field.setAttribute('aria-invalid', 'false');
+          const label = `${axis[0].toUpperCase()}${axis.slice(1)}`;
+          handlers.refused(`${label} takes a number of degrees: it is back to ${field.value}°.`);
+          return;
+        }
+        const degrees: Angles = [...held.degrees];
+        degrees[k] = Number(field.value);
+        this.angles = { degrees, rotation: rotationFromDegrees(degrees) };
+        handlers.rotation(this.angles.rotation);
       });
-    }
+    });
     ui.resetRotation.addEventListener('click', () => handlers.resetRotation());
     ui.brushRadius.addEventListener('input', () => setPref('brushRadius', Number(ui.brushRadius.value)));
     ui.exposure.addEventListener('input', () => setPref('exposure', Number(ui.exposure.value)));
     ui.immediate.addEventListener('change', () => setPref('immediate', ui.immediate.checked));
     ui.showStrokes.addEventListener('change', () => setPref('showStrokes', ui.showStrokes.checked));
     ui.showPanorama.addEventListener('change', () => setPref('showPanorama', ui.showPanorama.checked));
+    ui.shownPart.addEventListener('change', () => setPref('shownPart', ui.shownPart.value === 'diffuse' || ui.shownPart.value === 'specular' ? ui.shownPart.value : 'environment'));
 
     ui.albedo.addEventListener('change', () => editSession((s) => ({ kind: 'material', material: { ...s.material, albedo: albedoFromHex(ui.albedo.value) } })));
     ui.maxBands.addEventListener('change', () => editSession((s) => ({ kind: 'solver', solver: { ...s.solver, bands: Number(ui.maxBands.value) } })));
@@ -105,19 +125,22 @@ export class Panel {
     this.showRotation(session.rotation);
   }
 
-  /** The rotation fields (degrees, one decimal) and whether Reset has anything to do. */
+  /**
+   * The rotation fields (degrees, one decimal) and whether Reset has anything to do: the angles
+   * they hold while `rotation` is the one they make, else the rotation's own.
+   */
   showRotation(rotation: Quaternion): void {
-    const angles = anglesInDegrees(rotation);
-    ROTATION_AXES.forEach((axis, k) => {
-      const field = this.rotationField(axis);
-      field.value = formatDegrees(angles[k]);
+    if (!this.angles || !sameRotation(rotation, this.angles.rotation)) this.angles = { degrees: anglesInDegrees(rotation), rotation };
+    const { degrees } = this.angles;
+    this.rotationFields.forEach((field, k) => {
+      field.value = formatDegrees(degrees[k]);
       field.setAttribute('aria-invalid', 'false');
     });
     this.ui.resetRotation.disabled = isIdentityQuaternion(rotation);
   }
 
-  private rotationField(axis: RotationAxis): HTMLInputElement {
-    return axis === 'yaw' ? this.ui.rotationYaw : axis === 'pitch' ? this.ui.rotationPitch : this.ui.rotationRoll;
+  private get rotationFields(): [HTMLInputElement, HTMLInputElement, HTMLInputElement] {
+    return [this.ui.rotationYaw, this.ui.rotationPitch, this.ui.rotationRoll];
   }
 
   showModel(model: LoadedModel): void {
