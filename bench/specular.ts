@@ -121,7 +121,7 @@ export async function specularBench(log: (line: string) => void): Promise<void> 
     const settled = live.solve(IDENTITY);
     const settleMs = performance.now() - t1;
     log(`live drag: ${updates.length} updates up to ${live.paintedVertexCount} painted, each the least of ${runs.length} runs: median ${ms(median(updates))} ms, p95 ${ms(percentile(updates, 0.95))} ms, max ${ms(Math.max(...updates))} ms ` +
-      `(slowest single update of all runs ${ms(rawMax)} ms; `+
+      `(slowest single update of all runs ${ms(rawMax)} ms; ` +
       `the ${painting.length} that painted new vertices: median ${ms(median(paintingUpdates))} ms); ` +
       `settling solve at the end ${ms(settleMs)} ms (fit ${fitText(settled.fit, PAINTED)}); the process's first drag, compiling: median ${ms(median(firstDrag))} ms, max ${ms(Math.max(...firstDrag))} ms`);
 

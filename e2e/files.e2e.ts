@@ -14,7 +14,6 @@ import {
 } from './harness.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 
-
 let page: Page;
 let errors: string[];
 withApp((app) => ({ page, errors } = app));

@@ -11,7 +11,6 @@ import { createServer } from 'node:http';
 import { readFile, realpath, stat } from 'node:fs/promises';
 import { extname, join, resolve, sep } from 'node:path';
 
-
 // What the app needs and no more: its own scripts, module workers (transfer precomputation) and
 // styles; fetches of same-origin sessions and models; the `data:,` favicon in index.html. The
 // app's inline styling is done through element.style (CSSOM), which style-src does not govern, and

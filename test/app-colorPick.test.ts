@@ -9,7 +9,7 @@ describe('colour picking and the display transform', () => {
       const c = new Color().setRGB(encoded, 0, 0, SRGBColorSpace); // stored linear
       expect(srgbToLinear(encoded)).toBeCloseTo(c.r, 10);
       const back = c.getRGB({ r: 0, g: 0, b: 0 }, SRGBColorSpace).r;
-      expect(linearToSrgb(srgbToLinear(encoded))).toBeCloseTo(back, 4) // three.js rounds 1/2.4 to 0.41666;
+      expect(linearToSrgb(srgbToLinear(encoded))).toBeCloseTo(back, 4); // three.js rounds 1/2.4 to 0.41666;
       expect(linearToSrgb(srgbToLinear(encoded))).toBeCloseTo(encoded, 12);
     }
   });

@@ -33,7 +33,7 @@ export async function expectReadOrCleanError<T>(
     }
     expect(err.message.startsWith(`${fileName}: `), err.message).toBe(true);
     expect(err.message.length).toBeGreaterThan(fileName.length + 4);
-    expect(err.message, "a value shown as [object …]").not.toMatch(/\[object /);
+    expect(err.message, 'a value shown as [object …]').not.toMatch(/\[object /);
     outcome = 'refused';
   }
   const ms = performance.now() - start;

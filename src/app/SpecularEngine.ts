@@ -132,7 +132,6 @@ export class SpecularEngine {
   }
 }
 
-
 /** A coupled solve's answer (coupledSolve.ts, design frame), with the CPU time it took. */
 export interface CoupledSolveReport {
   coupled: CoupledLighting;
