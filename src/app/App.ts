@@ -10,6 +10,7 @@ import { specularMaterialOf } from '../core/specular/SpecularMaterial.ts';
 import { pathTracerMaterial } from '../render/pathTracerMaterial.ts';
 import type { SurfaceHit } from '../render/SurfacePicker.ts';
 import { Viewport } from '../render/Viewport.ts';
+import { bindCommands } from './commands.ts';
 import { installDebugHook } from './debugHook.ts';
 import type { DesignEdit, DesignSteps } from './DesignDocument.ts';
 import { DocumentEditor } from './DocumentEditor.ts';
@@ -17,7 +18,6 @@ import { DesignEngine } from './DesignEngine.ts';
 import type { DesignState } from './DesignState.ts';
 import { ExportActions } from './ExportActions.ts';
 import { FileActions } from './FileActions.ts';
-import { bindKeys } from './keyboard.ts';
 import { Painting } from './Painting.ts';
 import { PathTracedMode } from './PathTracedMode.ts';
 import { readPrefs, writePrefs, type Prefs } from './prefs.ts';
@@ -38,7 +38,6 @@ import { showSolveReadouts } from './ui/SolveReadouts.ts';
 import { SpecularPanel, describeLobe, findSpecularControls } from './ui/SpecularPanel.ts';
 import { StatusBar } from './ui/StatusBar.ts';
 import { StrokeList } from './ui/StrokeList.ts';
-import { bindToolbar } from './ui/Toolbar.ts';
 
 /** Transfer samples of a fresh design, unless the page's `?samples=` says otherwise. */
 const DEFAULT_SAMPLES = 1024;
@@ -174,7 +173,11 @@ export class App {
       if (current) setPref('camera', { model: current.session.mesh, pose: viewport.getPose() });
     });
     this.applyDisplayPrefs();
-    this.bindCommands();
+    bindCommands({
+      ui, status, engine, editor, files: this.files, exports: this.exports, tools: this.tools, selection: this.selection,
+      rotation: this.rotationControl, painting: this.painting, viewport, help: this.help, pathTraced: this.pathTracedControls,
+      busy: () => this.busy,
+    });
     bindFileDrop(ui.viewportWrap, (files) => this.files.openFiles(files));
     installDebugHook(viewport, engine, this.painting.liveUpdates);
     shareLabelTooltips(document);
@@ -200,68 +203,11 @@ export class App {
     await shown;
   }
 
-  private undo(): void {
-    if (!this.busy) void this.editor.undo().then((undone) => undone && this.status.show('Undone.'));
-  }
-
-  private redo(): void {
-    if (!this.busy) void this.editor.redo().then((redone) => redone && this.status.show('Redone.'));
-  }
-
   private pick(clientX: number, clientY: number): SurfaceHit | null {
     const view = this.engine.view;
     if (!view) return null;
     const [x, y] = this.viewport.toNdc(clientX, clientY);
     return view.picker.pick(this.viewport.camera, x, y);
-  }
-
-  // ——— controls ———
-
-  private bindCommands(): void {
-    const { ui, files, exports, tools, selection } = this;
-    bindToolbar(ui, {
-      openModel: (picked) => void files.openModel(picked),
-      openSession: (file) => void files.openSession(file),
-      saveSession: () => files.saveSession(),
-      exportEnvironment: () => void exports.exportEnvironment(),
-      undo: () => this.undo(),
-      redo: () => this.redo(),
-      toggleHelp: () => this.help.toggle(),
-      solve: () => {
-        // A cancelled or failed transfer is computed again; the preview light is solved meanwhile.
-        const { engine } = this;
-        if (engine.ready && !(engine.previewing && !engine.computing)) {
-          engine.once('solved', (report) => this.status.show(`Solved: ${report.lighting.bands} bands, ` +
-            `${report.paintedVertices.toLocaleString('en')} painted ${report.paintedVertices === 1 ? 'vertex' : 'vertices'}, ${report.milliseconds.toFixed(1)} ms.`));
-          engine.solve();
-        } else if (!engine.computing) void this.editor.reshow();
-      },
-    });
-    bindKeys({
-      undo: () => this.undo(),
-      redo: () => this.redo(),
-      saveSession: () => files.saveSession(),
-      escape: () => {
-        if (this.rotationControl.cancel() || selection.tool.cancel()) return;
-        if (this.status.cancelRunning()) return;
-        if (this.help.open) this.help.toggle(false);
-        else if (selection.selected) selection.select(null);
-        else tools.set(null);
-      },
-      diffuseBrush: () => tools.set('diffuse'),
-      specularBrush: () => tools.set('specular'),
-      selectStroke: () => tools.set('select'),
-      rotateLighting: () => tools.set('rotate'),
-      deleteSelected: () => {
-        if (selection.selected) selection.deleteStroke(selection.selected);
-      },
-      scaleBrush: (factor) => this.painting.scaleBrush(factor),
-      openModel: () => ui.modelFile.click(),
-      exportEnvironment: () => void exports.exportEnvironment(),
-      frameModel: () => this.viewport.frameModel(),
-      togglePathTraced: () => this.pathTracedControls.toggle(),
-      toggleHelp: () => this.help.toggle(),
-    });
   }
 
   private setPref<K extends keyof Prefs>(key: K, value: Prefs[K]): void {

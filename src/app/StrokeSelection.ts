@@ -38,7 +38,7 @@ export interface StrokeSelectionHost {
   preview(): DesignState | null;
   showPreview(state: DesignState): void;
   commit(edit: DesignEdit): Promise<void>;
-  /** Picks up the Select stroke tool (a stroke selected in the list comes with it). */
+  /** Picks up the Select stroke tool (selecting on the model comes with it; from the list it does not). */
   selectTool(): void;
 }
 
