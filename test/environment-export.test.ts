@@ -45,6 +45,18 @@ function shAt(parts: EnvironmentParts, d: ArrayLike<number>): number[] {
 describe('environment exports', () => {
   const parts = design([0.3, 0.5, -0.8]);
 
+  test('one part alone (the panorama, the cross and the traced environment) is that part of the full set, pixel for pixel', () => {
+    for (const layout of ['latlong', 'cross', 'faces'] as const) {
+      const all = environmentImages(parts, layout, { width: 64, faceSize: 16 });
+      for (const part of ['environment', 'diffuse', 'specular'] as const) {
+        const alone = environmentImages(parts, layout, { width: 64, faceSize: 16 }, part);
+        const expected = all.filter((i) => i.part === part);
+        expect(alone.map((i) => i.name)).toEqual(expected.map((i) => i.name));
+        alone.forEach((image, k) => expect(image.image.data).toEqual(expected[k].image.data));
+      }
+    }
+  });
+
   test('every layout: environment = diffuse + specular; the SH part at each pixel\'s direction; the cube part as the cube layouts lay it out', () => {
     for (const layout of ['latlong', 'cross', 'faces'] as const) {
       const images = environmentImages(parts, layout, { width: 64, faceSize: 16 });

@@ -65,7 +65,7 @@ export class ExportActions {
   exportedEnvironment(): RGBImage {
     const { sh, specular } = this.host.engine.exportLighting();
     const parts = { sh, specular: specular ? { cube: specular.cube, rotation: specular.rotation } : null };
-    return environmentImages(parts, 'latlong', { width: EXPORT_WIDTH })[0].image;
+    return environmentImages(parts, 'latlong', { width: EXPORT_WIDTH }, 'environment')[0].image;
   }
 
   /** The path-traced preview as render.png (as shown) and render.exr (linear). */

@@ -44,7 +44,7 @@ export class CrossView {
     const { sh, specular } = job.parts;
     const shown: EnvironmentParts = specular && specular.cube.size > MAX_SHOWN_FACE
       ? { sh, specular: { cube: downsampleCube(specular.cube, MAX_SHOWN_FACE), rotation: specular.rotation } } : job.parts;
-    const cross = environmentImages(shown, 'cross', { width: 2, faceSize: BARE_FACE }).find((i) => i.part === job.part)!.image;
+    const cross = environmentImages(shown, 'cross', { width: 2, faceSize: BARE_FACE }, job.part)[0].image;
     const size = cross.width / 3;
     const width = 3 * size, height = 4 * size;
     if (this.canvas.width !== width || this.canvas.height !== height) {

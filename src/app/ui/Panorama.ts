@@ -34,7 +34,7 @@ export class Panorama {
     const job = this.pending;
     if (!job || !this.visible) return;
     const { width } = this.canvas;
-    const { image } = environmentImages(job.parts, 'latlong', { width }).find((i) => i.part === job.part)!;
+    const { image } = environmentImages(job.parts, 'latlong', { width }, job.part)[0];
     const context = this.canvas.getContext('2d')!;
     const pixels = context.createImageData(width, image.height);
     const gain = 2 ** job.exposure;

@@ -74,26 +74,37 @@ function sum(a: Float32Array, b: Float32Array): Float32Array {
   return out;
 }
 
-/** The environment, diffuse and specular images of `layout` (faces: six each, px … nz). */
-export function environmentImages(parts: EnvironmentParts, layout: EnvironmentLayout, sizes: EnvironmentImageSizes): EnvironmentImage[] {
+/**
+ * The environment, diffuse and specular images of `layout` (faces: six each, px … nz); with
+ * `only`, that part's images alone (and only what they need is computed).
+ */
+export function environmentImages(parts: EnvironmentParts, layout: EnvironmentLayout, sizes: EnvironmentImageSizes, only?: EnvironmentPart): EnvironmentImage[] {
   const { sh, specular } = parts;
   const named = (part: EnvironmentPart, suffix: string, image: RGBImage): EnvironmentImage =>
     ({ name: `${part}${suffix}`, part, image });
+  const wanted = (part: EnvironmentPart) => only === undefined || only === part;
+  const needsSH = only !== 'specular', needsLights = only !== 'diffuse';
   if (layout === 'latlong') {
     const { width } = sizes;
     const height = width / 2;
-    const diffuse = shToLatLong(sh.coefficients, sh.bands, width);
-    const lights = specular ? cubeToLatLong(specular.cube, width, specular.rotation) : new Float32Array(diffuse.length);
+    const diffuse = needsSH ? shToLatLong(sh.coefficients, sh.bands, width) : new Float32Array(3 * width * height);
+    const lights = specular && needsLights ? cubeToLatLong(specular.cube, width, specular.rotation) : new Float32Array(diffuse.length);
     const image = (data: Float32Array): RGBImage => ({ width, height, data });
-    return [named('environment', '', image(sum(diffuse, lights))), named('diffuse', '', image(diffuse)), named('specular', '', image(lights))];
+    const images: EnvironmentImage[] = [];
+    if (wanted('environment')) images.push(named('environment', '', image(sum(diffuse, lights))));
+    if (wanted('diffuse')) images.push(named('diffuse', '', image(diffuse)));
+    if (wanted('specular')) images.push(named('specular', '', image(lights)));
+    return images;
   }
   const size = specular ? specular.cube.size : sizes.faceSize ?? BARE_FACE_SIZE;
   if (!Number.isInteger(size) || size < 1) throw new RangeError(`export: cube face size must be a whole number ≥ 1, got ${size}`);
-  const diffuse = shToCube(sh.coefficients, sh.bands, size);
-  const lights = !specular ? createCubeMap(size)
+  const diffuse = needsSH ? shToCube(sh.coefficients, sh.bands, size) : createCubeMap(size);
+  const lights = !specular || !needsLights ? createCubeMap(size)
     : isIdentityQuaternion(specular.rotation) ? specular.cube : rotateCube(specular.cube, specular.rotation);
-  const environment: CubeMap = { size, data: sum(diffuse.data, lights.data) };
-  const cubes: [EnvironmentPart, CubeMap][] = [['environment', environment], ['diffuse', diffuse], ['specular', lights]];
+  const cubes: [EnvironmentPart, CubeMap][] = [];
+  if (wanted('environment')) cubes.push(['environment', { size, data: sum(diffuse.data, lights.data) }]);
+  if (wanted('diffuse')) cubes.push(['diffuse', diffuse]);
+  if (wanted('specular')) cubes.push(['specular', lights]);
   if (layout === 'cross') return cubes.map(([part, cube]) => named(part, '-cross', cubeToVerticalCross(cube)));
   if (layout === 'faces') return cubes.flatMap(([part, cube]) => cubeFaceImages(cube, 'three').map(({ name, image }) => named(part, `-${name}`, image)));
   throw new RangeError(`export: layout must be one of ${ENVIRONMENT_LAYOUTS.join(', ')}, got ${String(layout)}`);
