@@ -14,7 +14,8 @@ import { defaultSession } from '../src/core/formats/Session.ts';
 import { parseSession, serializeSession } from '../src/core/formats/sessionFile.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { materialOf, specularFaceSizeOf, withSpecularMaterial, ggxRoughnessMatchingShininess, type SpecularLobe, type SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
-import { specularRadianceTowardEye, vertexMirror } from '../src/core/specular/specularShading.ts';
+import { specularRadianceFromSources, specularRadianceTowardEye, vertexMirror } from '../src/core/specular/specularShading.ts';
+import type { SpecularLighting } from '../src/core/specular/SpecularLighting.ts';
 import { footprintRadius, lightFootprint } from '../src/core/specular/lightFootprint.ts';
 import { lobeHalfMaxAngle } from '../src/core/specular/specularLobe.ts';
 import { createCubeMap, cubeTexelDirections, texelAngle, type CubeMap } from '../src/core/specular/CubeMap.ts';
@@ -22,6 +23,10 @@ import { cubeToLatLong } from '../src/core/specular/cubeLatLong.ts';
 import { rotateVector } from '../src/core/rotation/quaternion.ts';
 import { latLongDirection } from '../src/core/sh/latlong.ts';
 import { fixturePath } from './fixtures/fixturePath.ts';
+import type { SolverSettings } from '../src/core/formats/Session.ts';
+import { DiffuseDesign } from '../src/core/design/DiffuseDesign.ts';
+import { CoupledSolver } from '../src/core/design/coupledSolve.ts';
+import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
 
 const torusPath = fixturePath('meshes/torus.obj');
 const IDENTITY: Quaternion = [0, 0, 0, 1];
@@ -148,6 +153,197 @@ describe('exact from the painting eye', () => {
   });
 });
 
+/**
+ * Points over every face whose three corners are in `vertices`, at the lattice of `steps` steps
+ * an edge, with interpolated positions and unit normals (as the viewport shades between vertices).
+ */
+function paintedFacePoints(mesh: TriangleMesh, vertices: ArrayLike<number>, steps: number): TriangleMesh {
+  const painted = new Set(Array.from(vertices));
+  const { positions: p, normals: n, indices } = mesh;
+  const positions: number[] = [], normals: number[] = [];
+  for (let f = 0; f < indices.length / 3; f++) {
+    const a = indices[3 * f], b = indices[3 * f + 1], c = indices[3 * f + 2];
+    if (!painted.has(a) || !painted.has(b) || !painted.has(c)) continue;
+    for (let j = 0; j <= steps; j++) {
+      for (let i = 0; i <= steps - j; i++) {
+        const wb = i / steps, wc = j / steps, wa = 1 - wb - wc;
+        const at = (q: Float32Array, k: number) => wa * q[3 * a + k] + wb * q[3 * b + k] + wc * q[3 * c + k];
+        const normal = [at(n, 0), at(n, 1), at(n, 2)], length = Math.hypot(normal[0], normal[1], normal[2]);
+        positions.push(at(p, 0), at(p, 1), at(p, 2));
+        normals.push(normal[0] / length, normal[1] / length, normal[2] / length);
+      }
+    }
+  }
+  return { positions: Float32Array.from(positions), normals: Float32Array.from(normals), indices: new Uint32Array(0) };
+}
+
+describe('one dab, one highlight (a 3 % dab on the torus, Phong 50)', () => {
+  // Where the tube faces the eye, below its middle, as a person dabs it (brush radius 3 % of the
+  // model's size): its few vertices reflect directions over 60° of elevation, far more than the
+  // lobe's half-maximum angle h (9.5°) apart.
+  const torus = parseOBJ(readFileSync(torusPath, 'utf8'), 'torus.obj');
+  const { positions: p, indices } = torus;
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (let v = 0; v < p.length / 3; v++) for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], p[3 * v + k]); hi[k] = Math.max(hi[k], p[3 * v + k]); }
+  const size = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2;
+  const eye: Vec3 = [0, 0.8 * size, 3.2 * size];
+  const target = [0, lo[1] + 0.35 * (hi[1] - lo[1]), hi[2]];
+  let face = -1, nearest = Infinity;
+  for (let f = 0; f < indices.length / 3; f++) {
+    const d = Math.hypot(...[0, 1, 2].map((k) => (p[3 * indices[3 * f] + k] + p[3 * indices[3 * f + 1] + k] + p[3 * indices[3 * f + 2] + k]) / 3 - target[k]));
+    if (d < nearest) { nearest = d; face = f; }
+  }
+  const material: SpecularMaterial = { model: 'phong', shininess: 50, specular: [0.5, 0.5, 0.5] };
+  const h = lobeHalfMaxAngle(material);
+  const dab: Stroke = { id: 'dab', kind: 'specular', color: [1, 1, 1], eye, path: [{ face, bary: [1 / 3, 1 / 3, 1 / 3] }], radius: 0.03 * 2 * size };
+
+  /** The lit lights' directions (over 1 % of the brightest), linked when closer than `link`: the number of linked groups. */
+  function lightGroups(design: SpecularDesign, link: number): { lights: number; groups: number } {
+    const w = design.intensities(), directions = design.units().directions;
+    const lit: number[] = [];
+    let brightest = 0;
+    for (let q = 0; q < w.length / 3; q++) brightest = Math.max(brightest, w[3 * q]);
+    for (let q = 0; q < w.length / 3; q++) if (w[3 * q] > 0.01 * brightest) lit.push(q);
+    // (a light sits at its unit's row direction or at a member of it, within a cell: the rows show where the lights are)
+    const group = new Int32Array(lit.length).fill(-1);
+    let groups = 0;
+    for (let i = 0; i < lit.length; i++) {
+      if (group[i] >= 0) continue;
+      group[i] = groups;
+      const stack = [i];
+      while (stack.length) {
+        const a = lit[stack.pop()!];
+        for (let j = 0; j < lit.length; j++) {
+          const b = lit[j];
+          const cos = directions[3 * a] * directions[3 * b] + directions[3 * a + 1] * directions[3 * b + 1] + directions[3 * a + 2] * directions[3 * b + 2];
+          if (group[j] < 0 && Math.acos(Math.min(1, cos)) < link) { group[j] = groups; stack.push(j); }
+        }
+      }
+      groups++;
+    }
+    return { lights: lit.length, groups };
+  }
+
+  // The surface near the dab (faces within half the model's size of it) as a welded lattice of
+  // 8 steps a face edge, positions and normals interpolated as the viewport shades.
+  const centre = [0, 1, 2].map((k) => (p[3 * indices[3 * face] + k] + p[3 * indices[3 * face + 1] + k] + p[3 * indices[3 * face + 2] + k]) / 3);
+  const near = (() => {
+    const STEPS = 8;
+    const positions: number[] = [], normals: number[] = [], edges: [number, number][] = [];
+    const ids = new Map<string, number>();
+    const n = torus.normals;
+    for (let f = 0; f < indices.length / 3; f++) {
+      const [a, b, c] = [indices[3 * f], indices[3 * f + 1], indices[3 * f + 2]];
+      if (Math.hypot(...[0, 1, 2].map((k) => (p[3 * a + k] + p[3 * b + k] + p[3 * c + k]) / 3 - centre[k])) > 0.5 * size) continue;
+      const id = (i: number, j: number): number => {
+        const wb = i / STEPS, wc = j / STEPS, wa = 1 - wb - wc;
+        const at = (q: Float32Array, k: number) => wa * q[3 * a + k] + wb * q[3 * b + k] + wc * q[3 * c + k];
+        const key = [0, 1, 2].map((k) => at(p, k).toFixed(5)).join();
+        let known = ids.get(key);
+        if (known === undefined) {
+          ids.set(key, (known = positions.length / 3));
+          const normal = [at(n, 0), at(n, 1), at(n, 2)], length = Math.hypot(normal[0], normal[1], normal[2]);
+          positions.push(at(p, 0), at(p, 1), at(p, 2));
+          normals.push(normal[0] / length, normal[1] / length, normal[2] / length);
+        }
+        return known;
+      };
+      for (let j = 0; j < STEPS; j++) {
+        for (let i = 0; i < STEPS - j; i++) {
+          const x = id(i, j), y = id(i + 1, j), z = id(i, j + 1);
+          edges.push([x, y], [x, z], [y, z]);
+        }
+      }
+    }
+    const mesh: TriangleMesh = { positions: Float32Array.from(positions), normals: Float32Array.from(normals), indices: new Uint32Array(0) };
+    return { mesh, edges };
+  })();
+
+  /**
+   * The lights' highlight seen from `at` on the surface near the dab (without a coupled design's
+   * broad SH part): its points over a third of its peak, as connected pieces (sizes, largest first).
+   */
+  function highlightPieces(lighting: SpecularLighting, at: Vec3): number[] {
+    const shown = specularRadianceFromSources(near.mesh, lighting.sources, material, at);
+    const count = shown.length / 3;
+    let peak = 0;
+    for (let q = 0; q < count; q++) peak = Math.max(peak, shown[3 * q]);
+    const lit = Array.from({ length: count }, (_, q) => shown[3 * q] > peak / 3);
+    const links: number[][] = Array.from({ length: count }, () => []);
+    for (const [x, y] of near.edges) if (lit[x] && lit[y]) { links[x].push(y); links[y].push(x); }
+    const seen = new Uint8Array(count), pieces: number[] = [];
+    for (let q = 0; q < count; q++) {
+      if (!lit[q] || seen[q]) continue;
+      seen[q] = 1;
+      const stack = [q];
+      let piece = 0;
+      while (stack.length) {
+        piece++;
+        for (const r of links[stack.pop()!]) if (!seen[r]) { seen[r] = 1; stack.push(r); }
+      }
+      pieces.push(piece);
+    }
+    return pieces.sort((x, y) => y - x);
+  }
+  /** The eye turned 30° about the vertical through the torus's centre. */
+  const orbited: Vec3 = [Math.sin(Math.PI / 6) * eye[2], eye[1], Math.cos(Math.PI / 6) * eye[2]];
+
+  it('lights the dab\'s whole mirror image as one light, not one bead per vertex, and shows the paint between its vertices', () => {
+    const design = new SpecularDesign(torus, material);
+    design.setStrokes([dab]);
+    const lighting = design.solve(IDENTITY);
+    const painted = design.targets().vertices;
+    expect(painted.length).toBeGreaterThanOrEqual(4);
+    // Lights closer than 0.7 h blur into one highlight; one light per vertex left them 0.85 h apart (5 groups of 6).
+    // One highlight from the painting eye and from an eye 30° round (lights at the vertices: 3 and 2 pieces, below).
+    expect(highlightPieces(lighting, eye)).toHaveLength(1);
+    expect(highlightPieces(lighting, orbited)).toHaveLength(1);
+    const { lights, groups } = lightGroups(design, 0.7 * h);
+    expect(lights).toBeGreaterThan(6 * painted.length);
+    expect(groups).toBe(1);
+    // Seen from the painting eye, the painted faces show the paint, between the vertices too.
+    expect(lighting.fit.maxError).toBeLessThan(0.05);
+    const inside = paintedFacePoints(torus, painted, 6);
+    const shown = specularRadianceTowardEye(inside, lighting.cube, material, eye);
+    expect(shown.length / 3).toBeGreaterThan(50);
+    let sq = 0, worst = 0;
+    for (let k = 0; k < shown.length; k++) { sq += (shown[k] - 1) ** 2; worst = Math.max(worst, Math.abs(shown[k] - 1)); }
+    // (lights at the vertices alone: rms 36 %, down to a third of the paint between them)
+    expect(Math.sqrt(sq / shown.length)).toBeLessThan(0.07);
+    expect(worst).toBeLessThan(0.2);
+    // A vertex list of the same vertices paints those points only: one light each, exactly.
+    const points = new SpecularDesign(torus, material);
+    points.setStrokes([{ ...dab, path: undefined, radius: undefined, vertices: Array.from(painted) }]);
+    const exact = points.solve(IDENTITY);
+    expect(exact.lightCount).toBe(painted.length);
+    expect(exact.fit.maxError).toBeLessThan(1e-9);
+    expect(lightGroups(points, 0.7 * h).groups).toBeGreaterThan(1);
+    expect(highlightPieces(exact, eye).length).toBeGreaterThan(1);
+    expect(highlightPieces(exact, orbited).length).toBeGreaterThan(1);
+  });
+
+  it('stays one highlight in one environment, with diffuse paint beside it: the coupled rounds settle with the prior in both steps', () => {
+    const bands = 3, n = bands * bands, V = p.length / 3;
+    const transfer = new Float32Array(V * n);
+    for (let v = 0; v < V; v++) unshadowedTransfer(bands, torus.normals[3 * v], torus.normals[3 * v + 1], torus.normals[3 * v + 2], transfer, v * n);
+    const warm: Stroke = { id: 'warm', kind: 'diffuse', color: [0.6, 0.4, 0.2], vertices: Array.from({ length: V }, (_, v) => v).filter((v) => torus.normals[3 * v] > 0.9) };
+    const diffuse = new DiffuseDesign(torus, transfer, bands, [0.8, 0.8, 0.8]);
+    diffuse.setStrokes([warm, dab]);
+    const specular = new SpecularDesign(torus, material);
+    specular.setStrokes([warm, dab]);
+    const settings: SolverSettings = { bands, nonNegative: true, adaptive: false };
+    const cold = new CoupledSolver().solve(diffuse, specular, material, settings, IDENTITY, { warmStart: false });
+    expect(cold.converged).toBe(true);
+    expect(cold.rounds).toBeLessThan(20);
+    expect(highlightPieces(cold.specular, eye)).toHaveLength(1);
+    expect(highlightPieces(cold.specular, orbited)).toHaveLength(1);
+    // A minimum: two more rounds of SH step then light step, each exact for its block, find nothing lower
+    // (they would if the joint step and the light step posed different problems).
+    const again = new CoupledSolver().solve(diffuse, specular, material, settings, IDENTITY, { maxRounds: 2 });
+    expect(again.objective).toBeGreaterThan(cold.objective * (1 - 1e-4));
+  });
+});
+
 describe('a dense stroke (a brushed path on the torus)', () => {
   const torus = parseOBJ(readFileSync(torusPath, 'utf8'), 'torus.obj');
   const eye: Vec3 = [0, 1.5, 4];
@@ -162,7 +358,7 @@ describe('a dense stroke (a brushed path on the torus)', () => {
   }
   const material: SpecularMaterial = { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] };
 
-  it('keeps every painted point near the painted colour and never far above it, unlike dividing by the BRDF', () => {
+  it('keeps the painted region near the painted colour, between its vertices too, and never far above it, unlike dividing by the BRDF', () => {
     expect(V).toBe(2304);
     const stroke: Stroke = { id: 'dab', kind: 'specular', color: [2, 2, 2], eye, path, radius: 0.15 };
     const design = new SpecularDesign(torus, material);
@@ -174,9 +370,21 @@ describe('a dense stroke (a brushed path on the torus)', () => {
     let sq = 0, excess = 0;
     for (const v of painted) for (let c = 0; c < 3; c++) { sq += (S[3 * v + c] - 2) ** 2; excess = Math.max(excess, S[3 * v + c] - 2); }
     const rms = Math.sqrt(sq / (3 * painted.length));
-    expect(rms / 2).toBeLessThan(0.05);
+    // The solve answers to the painted faces, not only their corners (SpecularDesign.placeFace):
+    // at the vertices alone a sparse set of lights did better (4.0 %), between them worse.
+    expect(rms / 2).toBeLessThan(0.06);
     expect(excess / 2).toBeLessThan(0.15);
     expect(lighting.fit.rmsError).toBeCloseTo(rms, 5);
+    // As the viewport shades it, at 28 points a painted face (interpolated position and normal):
+    // lights at the vertices only gave rms 4.7 %, down to 0.83 of the paint between them.
+    const inside = paintedFacePoints(torus, painted, 6);
+    const shown = specularRadianceTowardEye(inside, lighting.cube, material, eye);
+    let insideSq = 0, darkest = Infinity, brightest = 0;
+    for (let k = 0; k < shown.length; k++) { insideSq += (shown[k] - 2) ** 2; darkest = Math.min(darkest, shown[k]); brightest = Math.max(brightest, shown[k]); }
+    expect(shown.length / 3).toBeGreaterThan(1000);
+    expect(Math.sqrt(insideSq / shown.length) / 2).toBeLessThan(0.045);
+    expect(darkest / 2).toBeGreaterThan(0.87);
+    expect(brightest / 2).toBeLessThan(1.15);
     const naive = specularRadianceTowardEye(torus, naiveCube(torus, material, [{ ...stroke, path: undefined, radius: undefined, vertices: Array.from(painted) }]), material, eye);
     let naiveMax = 0;
     for (const v of painted) naiveMax = Math.max(naiveMax, naive[3 * v]);
@@ -197,13 +405,16 @@ describe('a dense stroke (a brushed path on the torus)', () => {
     const a = specularRadianceTowardEye(torus, lighting.cube, material, eye);
     const b = specularRadianceTowardEye(torus, reference.cube, material, eye);
     for (let k = 0; k < a.length; k++) expect(Math.abs(a[k] - b[k])).toBeLessThan(1e-6 * 2);
-    // A vertex list that grows takes the incremental path too.
+    // A vertex list that grows takes the incremental path too (a list paints its vertices, not the faces between).
     const listed = new SpecularDesign(torus, material);
     const vertices = Array.from(once.targets().vertices);
     listed.updateLastStroke({ id: 'v', kind: 'specular', color: [2, 2, 2], eye, vertices: vertices.slice(0, 5) });
     listed.updateLastStroke({ id: 'v', kind: 'specular', color: [2, 2, 2], eye, vertices });
+    const listedOnce = new SpecularDesign(torus, material);
+    listedOnce.setStrokes([{ id: 'v', kind: 'specular', color: [2, 2, 2], eye, vertices }]);
     const c = specularRadianceTowardEye(torus, listed.solve(IDENTITY).cube, material, eye);
-    for (let k = 0; k < a.length; k++) expect(Math.abs(c[k] - b[k])).toBeLessThan(1e-6 * 2);
+    const d = specularRadianceTowardEye(torus, listedOnce.solve(IDENTITY).cube, material, eye);
+    for (let k = 0; k < c.length; k++) expect(Math.abs(c[k] - d[k])).toBeLessThan(1e-6 * 2);
     // Solved cold, the incrementally built design gives the fresh design's cube, light for light.
     const cold = design.solve(IDENTITY, { warmStart: false });
     for (let k = 0; k < cold.cube.data.length; k++) expect(Math.abs(cold.cube.data[k] - reference.cube.data[k])).toBeLessThanOrEqual(1e-9 * Math.abs(reference.cube.data[k]) + 1e-12);

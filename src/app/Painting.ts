@@ -17,6 +17,7 @@ import { withUi } from './strokeUi.ts';
 import { DiffuseBrushTool, type BrushHost } from './tools/DiffuseBrushTool.ts';
 import { SpecularBrushTool } from './tools/SpecularBrushTool.ts';
 import type { StatusBar } from './ui/StatusBar.ts';
+import { plural } from './words.ts';
 
 export interface PaintingHost {
   readonly status: StatusBar;
@@ -130,7 +131,7 @@ export class Painting {
     const picked = this.picked;
     this.host.addStroke(picked ? withUi(stroke, { hex: picked.hex, intensity: picked.intensity, exposure: picked.exposure === 0 ? undefined : picked.exposure }) : stroke);
     const what = stroke.kind === 'specular' ? 'highlight' : 'stroke';
-    status.show(`Painted ${what} ${stroke.id} (${stroke.path!.length} points).${prefs().immediate ? '' : ' Press Solve to update the light.'}`);
+    status.show(`Painted ${what} ${stroke.id} (${plural(stroke.path!.length, 'point')}).${prefs().immediate ? '' : ' Press Solve to update the light.'}`);
   }
 
   private solved(report: SolveReport): void {

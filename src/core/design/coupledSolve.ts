@@ -2,6 +2,7 @@
 // path tracer renders it — the paper's two solves (§4.1 diffuse SH, §4.2 specular lights) made
 // one problem. Per channel, in radiance units (α the albedo, κ = k_s):
 //   E(c, w) = Σ_diffuse α² (T_j · (c + P w) − t_j)²  +  Σ_units κ² (A_p w + √W_p Ĝ_p · c − b_p)²
+//             + κ² wᵀ L w   (the spread prior between a painted region's lights, lightSpread.ts)
 // with c the SH coefficients (L_SH ≥ 0 on the constraint directions) and w ≥ 0 the lights'
 // intensities. T_j is a diffuse-painted vertex's shadowed transfer row and t_j its colour / α
 // (DiffuseDesign's normal equations); P w is the lights' SH projection (SpecularDesign
@@ -35,6 +36,7 @@ import { isIdentityQuaternion } from '../rotation/quaternion.ts';
 import { rotateLighting } from './lightingRotation.ts';
 import type { SpecularDesign, SpecularCells, SpecularCellSystem, SpecularCoupling } from '../specular/SpecularDesign.ts';
 import type { SpecularLighting } from '../specular/SpecularLighting.ts';
+import type { LightSpread } from '../specular/lightSpread.ts';
 import { lobeKernel } from '../specular/specularLobe.ts';
 import { lobeBandFactors, lobeViewOfSH } from '../specular/lobeBandFactors.ts';
 import { LightingSolver, RIDGE } from '../solve/LightingSolver.ts';
@@ -92,6 +94,8 @@ interface LightState {
   system: SpecularCellSystem;
   /** RGB intensities, canonical order. */
   w: Float64Array;
+  /** The spread prior between joined lights (lightSpread.ts), part of the lights' objective. */
+  spread: LightSpread;
   /** units.count × n (SpecularDesign.lightProjections). */
   projections: Float64Array;
 }
@@ -118,7 +122,7 @@ export class CoupledSolver {
     // The lights as the design last solved them (the first SH step's view of them); each light
     // step makes them anew, its units' projections taken when it asks for the coupling.
     let projections = specular.lightProjections(bands);
-    const snapshot = (): LightState => ({ system: specular.cellSystem(), w: specular.intensities(), projections });
+    const snapshot = (): LightState => ({ system: specular.cellSystem(), w: specular.intensities(), spread: specular.lightSpread(), projections });
     let lights = snapshot();
     const couple = (cells: SpecularCells): SpecularCoupling => {
       projections = specular.lightProjections(bands);
@@ -232,8 +236,8 @@ export class CoupledSolver {
    * The joint minimum of E over the SH part and the lights lit now (the others held at zero), per
    * channel one QP by the dual active-set method: variables [c; w_lit], constraints L_SH ≥ 0 on
    * the constraint directions and w ≥ 0, normal matrix
-   *   [α² H_d + κ² GᵀG,   α² H_d Pᵀ + κ² Gᵀ A;   ·,   α² P H_d Pᵀ + κ² AᵀA]
-   * (G the units' SH rows, A the lights' columns, P their SH projections). Sets the lights'
+   *   [α² H_d + κ² GᵀG,   α² H_d Pᵀ + κ² Gᵀ A;   ·,   α² P H_d Pᵀ + κ² (AᵀA + L)]
+   * (G the units' SH rows, A the lights' columns, P their SH projections, L the spread prior). Sets the lights'
    * intensities to its answer and returns the SH part.
    */
   private jointStep(problem: Problem, lights: LightState, specular: SpecularDesign): Float64Array {
@@ -241,6 +245,7 @@ export class CoupledSolver {
     const lit: number[] = [];
     for (let p = 0; p < count; p++) if (w0[3 * p] > 0 || w0[3 * p + 1] > 0 || w0[3 * p + 2] > 0) lit.push(p);
     const columns = lit.map((p) => specular.lightColumn(p));
+    const spread = specular.lightSpread();
     const G = unitRows(system, problem.factors, problem.bands, n);
     const used = bandsToUse(problem, G, count);
     const nc = used * used, k = lit.length;
@@ -289,7 +294,7 @@ export class CoupledSolver {
         g[i] = a2 * ne.rhs[ch * n + i] + k2 * gb;
       }
       for (let j = 0; j < kw; j++) {
-        for (let l = 0; l < kw; l++) H[(nc + j) * N + nc + l] = a2 * PHdPt[j * k + l] + k2 * AtA[j * k + l];
+        for (let l = 0; l < kw; l++) H[(nc + j) * N + nc + l] = a2 * PHdPt[j * k + l] + k2 * (AtA[j * k + l] + spread.entry(lit[j], lit[l]));
         let pr = 0, ab = 0;
         for (let i = 0; i < n; i++) pr += projections[lit[j] * n + i] * ne.rhs[ch * n + i];
         for (let q = 0; q < count; q++) ab += columns[j][q] * system.targets[3 * q + ch];
@@ -327,6 +332,7 @@ export class CoupledSolver {
           const r = system.lit[3 * p + ch] + system.roots[p] * given[3 * p + ch] - system.targets[3 * p + ch];
           total += ks[ch] * ks[ch] * r * r;
         }
+        total += ks[ch] * ks[ch] * lights.spread.energy(lights.w, 3, ch);
       }
     }
     return total;

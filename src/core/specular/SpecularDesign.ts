@@ -6,6 +6,12 @@
 // ρ_i = R_s⁻¹ r_i, R_s the stroke's `rotation` (docs/contract.md: a stroke counts in the frame it was
 // painted in, exactly as DiffuseDesign treats its rows). The shading of specularShading.ts is
 //   S_i = k_s ⊙ g(μ_i) P(ρ_i),   P(ρ) = Σ_u K(ρ · d_u) E_u   (the source level's texel powers).
+// A brushed stroke paints a region, not only its vertices (the paper back-projects the painted
+// region into the cube map): where a face's corners reflect directions over half a cell apart (a
+// curved surface), points inside the face join the constraints (placeFace), so the lights fill
+// the face's mirror image, and a spread prior between the lights that the painted surface joins
+// (lightSpread.ts) keeps them one light there instead of a few beads that only the painting eye
+// sees as one highlight.
 // The mirror directions are grouped into cells (mirrorCells.ts: a cube grid at 0.45 of the lobe's
 // half-maximum angle h; inside the painted region — a coarse cell of 2 × 2 whose eight neighbours
 // hold paint too — the four make one unit). Each unit c holds one light along ℓ_c (its centroid,
@@ -18,17 +24,18 @@
 // exact when a unit holds one point and to first order in its spread otherwise (the centroid
 // cancels the linear term). a_d(ρ) = Σ_u p_du K(ρ · d_u), p_du the share of light d's power in
 // source texel u. Per channel the intensities solve
-//   min Σ_c W_c (a(ρ̄_c)·w − τ_c)²  subject to  w ≥ 0
+//   min Σ_c W_c (a(ρ̄_c)·w − τ_c)² + wᵀ L w  subject to  w ≥ 0   (L the spread prior)
 // on the n × n matrix A_cd = √W_c a_d(ρ̄_c) by Lawson–Hanson (nnls.ts), several variables entering
 // per gradient (batch, lights closer than two half-maximum angles never together), stopping when
 // no light left out would lower the fit at 1e-6 of the initial rate, with the normal matrix's
 // entries kept between solves (GramCache) and rows in blocks of nearby directions so products
-// skip what lies behind a light (K = 0 there). A sparse design (points 0.7 h apart or more) is
-// therefore exactly the one-light-per-painted-point solve of denseSpecularSolve.ts; a broad sheen
-// of thousands of vertices costs what its units cost: n is at most the number of cells the strokes
-// reach (about 1,900 for Phong 20; a broad 8,000-vertex sheen makes ~600 units), and memory is n²
-// doubles for A. Where a non-negative exact solution exists the fit is exact; otherwise it is the
-// least-squares best, and solve().fit reports how close it came at every painted vertex
+// skip what lies behind a light (K = 0 there). A sparse design (points 0.7 h apart or more, no
+// face between them painted whole) is therefore exactly the one-light-per-painted-point solve of
+// denseSpecularSolve.ts; a broad sheen of thousands of vertices costs what its units cost: n is at
+// most the number of cells the strokes reach (about 1,900 for Phong 20; a broad 8,000-vertex sheen
+// makes ~600 units), and memory is n² doubles for A. Where a non-negative exact solution exists
+// and the prior joins none of its lights the fit is exact; otherwise it is the least-squares best
+// with the prior, and solve().fit reports how close it came at every painted vertex
 // (specularFit.ts).
 //
 // Incremental: a vertex that changes hands moves between cells; at the next solve only the units
@@ -52,11 +59,13 @@ import type { SpecularFit, SpecularLighting } from './SpecularLighting.ts';
 import { kernelAt, lobeHalfMaxAngle, lobeKernel, viewScaleFunction, type LobeKernel } from './specularLobe.ts';
 import { bilinearSourceFootprint, footprintRadius, lightFootprint, sourceFootprint, sourceLightPicture, type LightFootprint, type SourceFootprint } from './lightFootprint.ts';
 import { recommendedFaceSize, sourceLevelSize, specularSources } from './specularSources.ts';
-import { vertexMirror } from './specularShading.ts';
+import { pointMirror, vertexMirror } from './specularShading.ts';
+import { vertexFaces, type VertexFaces } from '../mesh/vertexFaces.ts';
 import { isIdentityQuaternion } from '../rotation/quaternion.ts';
 import { nnlsSystem } from './nnls.ts';
 import { CELL_FRACTION, cellFaceSize, cellLightDirection, cellNeighbours, cellOfDirection, coarseCellOf, fineCellsOf } from './mirrorCells.ts';
 import { GramCache } from './GramCache.ts';
+import { LightSpread, SPREAD } from './lightSpread.ts';
 import { evalSH } from '../sh/basis.ts';
 import { fitOfShading, shadeDirections } from './specularFit.ts';
 import { grewAlongPath, grewVertexList, sameGeometry } from '../strokes/strokeChanges.ts';
@@ -124,6 +133,51 @@ const LIVE_LIT = 96;
 const SMALL_DESIGN = 128;
 /** Lights entering together are at least this many half-maximum angles apart. */
 const CONFLICT_ANGLE = 2;
+/**
+ * Across a painted face, mirror directions are sampled at most this many cells apart (a cell is
+ * CELL_FRACTION of the half-maximum angle): under one, so no cell inside the face is skipped.
+ */
+const SAMPLE_SPACING = 0.5;
+/** At most this many lattice steps along a face's edge (a mirror spread of 24 cells: a face across a crease). */
+const MAX_FACE_STEPS = 48;
+/** A stroke with fewer painted vertices than this per fine mirror cell they are in is sparse (settleFaces). */
+const DENSE_VERTICES = 2;
+/** A face's samples together weigh this many vertices (a closed triangle mesh has twice as many faces as vertices). */
+const FACE_SHARE = 0.5;
+
+/**
+ * A face's lattice of `steps` steps an edge: the points (i, j), i, j ≥ 0, i + j ≤ steps, at
+ * barycentric weights (1 − (i + j)/steps, i/steps, j/steps) of its corners a, b, c, row by row
+ * (j, then i); (0, 0), (steps, 0) and (0, steps) are the corners.
+ */
+function latticeIndex(steps: number, i: number, j: number): number {
+  return j * (steps + 1) - (j * (j - 1)) / 2 + i;
+}
+
+function latticeSize(steps: number): number {
+  return ((steps + 1) * (steps + 2)) / 2;
+}
+
+/** A face that may hold samples (placeFace): its stroke, lattice size and, once built, its lattice. */
+interface FaceSamples {
+  owner: number;
+  steps: number;
+  lattice: FaceLattice | null;
+}
+
+/**
+ * A face's lattice points grouped by fine cell (buildLattice): each group's mean mirror direction,
+ * mean μ and share of the face's weight; the slot of each group that is a constraint now (−1: its
+ * cell holds a painted vertex, which stands for it); and the pairs of fine cells the lattice joins
+ * (min · 6M² + max).
+ */
+interface FaceLattice {
+  cells: Int32Array;
+  /** x, y, z, μ, share per group. */
+  groups: Float64Array;
+  slots: Int32Array;
+  joins: number[];
+}
 
 function sameLobe(a: SpecularLobe, b: SpecularLobe): boolean {
   if (a.model !== b.model) return false;
@@ -148,7 +202,22 @@ export class SpecularDesign {
 
   // Painted vertices that are constraints, in slots.
   private readonly slotOfVertex: Int32Array;
+  /** The vertex of each slot, or −1 for a sample inside a painted face. */
   private vertexOfSlot = new Int32Array(0);
+  /** Each slot's place in the canonical order: its vertex, or after every vertex by face and lattice point. */
+  private orderOfSlot = new Float64Array(0);
+  private readonly faces: VertexFaces;
+  /** Each face one brushed stroke paints whole whose corners reflect over half a cell apart (placeFace). */
+  private faceSamples = new Map<number, FaceSamples>();
+  /** Painted vertices (not samples) per fine cell: a face's samples fill only the cells none is in. */
+  private vertexCells = new Map<number, number>();
+  /** The faces with a sample group in each fine cell, and those whose groups must be looked at again. */
+  private facesOfCell = new Map<number, Set<number>>();
+  private dirtyFaces = new Set<number>();
+  /** The strokes (indices) whose faces hold samples (settleFaces). */
+  private sparseStrokes = new Set<number>();
+  /** Largest angle between neighbouring mirror directions across a painted face, before samples are put between. */
+  private sampleSpacing = 0;
   private strokeOfSlot = new Int32Array(0);
   /** Fine mirror cell of each slot's direction (−1: none yet). */
   private fineOfSlot = new Int32Array(0);
@@ -204,6 +273,9 @@ export class SpecularDesign {
   /** The buffer A was copied out of at the last structural change, reused by the next (every entry is rewritten). */
   private spareA = new Float64Array(0);
   private readonly gram = new GramCache();
+  /** The spread prior between joined lights (lightSpread.ts), canonical positions; remade when A changes. */
+  private spread = LightSpread.none;
+  private spreadStale = true;
   /** Rows of A come in blocks of nearby directions (bucket of the unit's cell, BLOCK_GRID² a face): block k is rows bucketStart[k] … bucketStart[k+1]−1. */
   private bucketStart = new Int32Array(1);
   private bucketOfCell = new Int32Array(0);
@@ -224,6 +296,7 @@ export class SpecularDesign {
   constructor(readonly mesh: TriangleMesh, material: SpecularMaterial, options: SpecularDesignOptions = {}) {
     this.assignment = new StrokeAssignment(mesh);
     this.slotOfVertex = new Int32Array(mesh.positions.length / 3).fill(-1);
+    this.faces = vertexFaces(mesh);
     this.unseen = new Uint8Array(mesh.positions.length / 3);
     this.minimumFaceSize = options.faceSize ?? DEFAULT_SPECULAR_FACE_SIZE;
     this.material = { ...material, specular: [...material.specular] } as SpecularMaterial;
@@ -497,6 +570,7 @@ export class SpecularDesign {
     this.cells = 2 * this.coarse;
     this.conflictCos = Math.cos(CONFLICT_ANGLE * lobeHalfMaxAngle(lobe));
     this.liveCos = Math.cos(Math.min(Math.PI, LIVE_RADIUS * lobeHalfMaxAngle(lobe)));
+    this.sampleSpacing = SAMPLE_SPACING * CELL_FRACTION * lobeHalfMaxAngle(lobe);
     this.sourceUse = new Int32Array(6 * this.level * this.level);
     this.krow = new Float64Array(6 * this.level * this.level);
   }
@@ -518,6 +592,11 @@ export class SpecularDesign {
   private reset(): void {
     this.last = null;
     this.slotOfVertex.fill(-1);
+    this.faceSamples.clear();
+    this.vertexCells.clear();
+    this.facesOfCell.clear();
+    this.dirtyFaces.clear();
+    this.sparseStrokes.clear();
     this.unseen.fill(0);
     this.freeSlots = [];
     for (let s = this.vertexOfSlot.length - 1; s >= 0; s--) this.freeSlots.push(s);
@@ -554,6 +633,7 @@ export class SpecularDesign {
       return b;
     };
     this.vertexOfSlot = grow(this.vertexOfSlot, 1);
+    this.orderOfSlot = grow(this.orderOfSlot, 1);
     this.strokeOfSlot = grow(this.strokeOfSlot, 1);
     this.fineOfSlot = grow(this.fineOfSlot, 1);
     this.rho = grow(this.rho, 3);
@@ -590,8 +670,17 @@ export class SpecularDesign {
     for (let c = capacity - 1; c >= old; c--) this.freeCells.push(c);
   }
 
-  /** Vertex v's owner is (now) assignment.owner[v]: create, move or retire its constraint. */
+  /**
+   * Vertex v's owner is (now) assignment.owner[v]: create, move or retire its constraint, and the
+   * samples inside its faces.
+   */
   private place(v: number): void {
+    this.placeVertex(v);
+    const { start, face } = this.faces;
+    for (let k = start[v]; k < start[v + 1]; k++) this.placeFace(face[k]);
+  }
+
+  private placeVertex(v: number): void {
     const owner = this.assignment.owner[v];
     const had = this.slotOfVertex[v];
     this.unseen[v] = 0;
@@ -613,14 +702,170 @@ export class SpecularDesign {
       s = this.freeSlots.pop()!;
       this.slotOfVertex[v] = s;
       this.vertexOfSlot[s] = v;
+      this.orderOfSlot[s] = v;
       this.fineOfSlot[s] = -1;
       this.painted++;
     }
+    this.setSlot(s, owner, mu, 1);
+  }
+
+  /**
+   * Face f, when one brushed stroke paints its three corners and their mirror directions are over
+   * sampleSpacing apart, may hold samples (paper §4.2 back-projects the painted region, not its
+   * vertices): which, settleFaces works out once the strokes are placed. A vertex list paints its
+   * vertices, not a region: no samples.
+   */
+  private placeFace(f: number): void {
+    const had = this.faceSamples.get(f);
+    if (had) {
+      this.dropLattice(f, had);
+      this.faceSamples.delete(f);
+    }
+    const I = this.mesh.indices, a = I[3 * f], b = I[3 * f + 1], c = I[3 * f + 2];
+    const sa = this.slotOfVertex[a], sb = this.slotOfVertex[b], sc = this.slotOfVertex[c];
+    if (sa < 0 || sb < 0 || sc < 0 || a === b || b === c || a === c) return;
+    const owner = this.strokeOfSlot[sa];
+    if (this.strokeOfSlot[sb] !== owner || this.strokeOfSlot[sc] !== owner || !this.strokes[owner].path) return;
+    const r = this.rho;
+    const angle = (s: number, t: number) => Math.acos(Math.min(1, r[3 * s] * r[3 * t] + r[3 * s + 1] * r[3 * t + 1] + r[3 * s + 2] * r[3 * t + 2]));
+    const steps = Math.min(MAX_FACE_STEPS, Math.ceil(Math.max(angle(sa, sb), angle(sb, sc), angle(sa, sc)) / this.sampleSpacing));
+    if (steps < 2) return;
+    this.faceSamples.set(f, { owner, steps, lattice: null });
+    this.dirtyFaces.add(f);
+  }
+
+  /** Retires face f's samples and forgets its lattice. */
+  private dropLattice(f: number, face: FaceSamples): void {
+    if (!face.lattice) return;
+    for (const s of face.lattice.slots) if (s >= 0) this.retire(s);
+    for (const cell of face.lattice.cells) this.facesOfCell.get(cell)?.delete(f);
+    face.lattice = null;
+  }
+
+  /**
+   * Face f's lattice (latticeIndex), its points with interpolated positions and normals (as the
+   * viewport shades) seen from the stroke's eye, grouped by the fine cell their mirror directions
+   * fall in (those in a corner's cell left to the corner's row).
+   */
+  private buildLattice(f: number, face: FaceSamples): FaceLattice {
+    const { owner, steps } = face;
+    const I = this.mesh.indices, a = I[3 * f], b = I[3 * f + 1], c = I[3 * f + 2];
+    const stroke = this.strokes[owner];
+    const rotation = stroke.rotation && !isIdentityQuaternion(stroke.rotation) ? stroke.rotation : null;
+    const { positions: p, normals: n } = this.mesh;
+    // Each lattice point's fine cell (−1: the eye sees its back), and per cell its points' sums.
+    const cellAt = new Int32Array(latticeSize(steps));
+    const sums = new Map<number, number[]>(); // fine cell → [Σρx, Σρy, Σρz, Σμ, points]
+    const cornerCells = [this.fineOfSlot[this.slotOfVertex[a]], this.fineOfSlot[this.slotOfVertex[b]], this.fineOfSlot[this.slotOfVertex[c]]];
+    let points = 0;
+    for (let j = 0, at = 0; j <= steps; j++) {
+      for (let i = 0; i <= steps - j; i++, at++) {
+        const corner = i === 0 && j === 0 ? 0 : i === steps ? 1 : j === steps ? 2 : -1;
+        if (corner >= 0) { cellAt[at] = cornerCells[corner]; continue; }
+        const wb = i / steps, wc = j / steps, wa = 1 - wb - wc;
+        const mu = pointMirror(
+          wa * p[3 * a] + wb * p[3 * b] + wc * p[3 * c], wa * p[3 * a + 1] + wb * p[3 * b + 1] + wc * p[3 * c + 1], wa * p[3 * a + 2] + wb * p[3 * b + 2] + wc * p[3 * c + 2],
+          wa * n[3 * a] + wb * n[3 * b] + wc * n[3 * c], wa * n[3 * a + 1] + wb * n[3 * b + 1] + wc * n[3 * c + 1], wa * n[3 * a + 2] + wb * n[3 * b + 2] + wc * n[3 * c + 2],
+          stroke.eye!, rotation, this.mirror);
+        if (mu === 0) { cellAt[at] = -1; continue; }
+        points++;
+        const m = this.mirror, fine = cellOfDirection(this.cells, m[0], m[1], m[2]);
+        cellAt[at] = fine;
+        if (fine === cornerCells[0] || fine === cornerCells[1] || fine === cornerCells[2]) continue;
+        const sum = sums.get(fine);
+        if (sum) { sum[0] += m[0]; sum[1] += m[1]; sum[2] += m[2]; sum[3] += mu; sum[4]++; }
+        else sums.set(fine, [m[0], m[1], m[2], mu, 1]);
+      }
+    }
+    // The joins: distinct cells of the lattice's neighbouring points (its up-triangles' edges).
+    const joins = new Set<number>();
+    const cellCount = 6 * this.cells * this.cells;
+    const join = (x: number, y: number) => { if (x >= 0 && y >= 0 && x !== y) joins.add(Math.min(x, y) * cellCount + Math.max(x, y)); };
+    for (let j = 0; j < steps; j++) {
+      for (let i = 0; i < steps - j; i++) {
+        const x = cellAt[latticeIndex(steps, i, j)], y = cellAt[latticeIndex(steps, i + 1, j)], z = cellAt[latticeIndex(steps, i, j + 1)];
+        join(x, y); join(x, z); join(y, z);
+      }
+    }
+    const cells = Int32Array.from(sums.keys()).sort();
+    const groups = new Float64Array(5 * cells.length);
+    for (let k = 0; k < cells.length; k++) {
+      const [x, y, z, mu, within] = sums.get(cells[k])!;
+      const length = Math.hypot(x, y, z);
+      groups.set([x / length, y / length, z / length, mu / within, (FACE_SHARE * within) / points], 5 * k);
+      let faces = this.facesOfCell.get(cells[k]);
+      if (!faces) this.facesOfCell.set(cells[k], (faces = new Set()));
+      faces.add(f);
+    }
+    return { cells, groups, slots: new Int32Array(cells.length).fill(-1), joins: [...joins].sort((x, y) => x - y) };
+  }
+
+  /**
+   * Which samples are constraints, once the strokes are placed. A stroke whose painted vertices
+   * are sparse among the mirror cells they reach (under DENSE_VERTICES a cell) leaves holes in its
+   * region's mirror image — beads, on a curved surface: there each group of a face's lattice whose
+   * cell no painted vertex reflects into is a constraint (its mean direction, weighing its share
+   * of FACE_SHARE of a vertex), so the holes fill and their lights tile the image: one highlight
+   * from every eye. A densely painted stroke (a broad sheen) is solved from its vertices alone.
+   * Both depend on what is painted, not on the order it was painted in.
+   */
+  private settleFaces(): void {
+    // Each stroke's painted vertices and the fine cells they are in.
+    const vertices = new Map<number, number>(), cells = new Map<number, Set<number>>();
+    for (let v = 0; v < this.slotOfVertex.length; v++) {
+      const s = this.slotOfVertex[v];
+      if (s < 0) continue;
+      const owner = this.strokeOfSlot[s];
+      vertices.set(owner, (vertices.get(owner) ?? 0) + 1);
+      let set = cells.get(owner);
+      if (!set) cells.set(owner, (set = new Set()));
+      set.add(this.fineOfSlot[s]);
+    }
+    const sparse = new Set<number>();
+    for (const [owner, count] of vertices) if (count < DENSE_VERTICES * cells.get(owner)!.size) sparse.add(owner);
+    const flipped = (owner: number) => sparse.has(owner) !== this.sparseStrokes.has(owner);
+    if ([...sparse, ...this.sparseStrokes].some(flipped)) {
+      for (const [f, face] of this.faceSamples) if (flipped(face.owner)) this.dirtyFaces.add(f);
+    }
+    this.sparseStrokes = sparse;
+    const V = this.mesh.positions.length / 3, perFace = latticeSize(MAX_FACE_STEPS);
+    for (const f of this.dirtyFaces) {
+      const face = this.faceSamples.get(f);
+      if (!face) continue;
+      if (!sparse.has(face.owner)) { this.dropLattice(f, face); continue; }
+      const lattice = (face.lattice ??= this.buildLattice(f, face));
+      const { cells: groupCells, groups, slots } = lattice;
+      for (let k = 0; k < groupCells.length; k++) {
+        const wanted = !this.vertexCells.has(groupCells[k]);
+        if (wanted === slots[k] >= 0) continue;
+        if (!wanted) {
+          this.retire(slots[k]);
+          slots[k] = -1;
+          continue;
+        }
+        if (this.freeSlots.length === 0) this.growSlots();
+        const s = this.freeSlots.pop()!;
+        this.vertexOfSlot[s] = -1;
+        this.orderOfSlot[s] = V + f * perFace + k;
+        this.fineOfSlot[s] = -1;
+        this.mirror.set(groups.subarray(5 * k, 5 * k + 3));
+        this.setSlot(s, face.owner, groups[5 * k + 3], groups[5 * k + 4]);
+        slots[k] = s;
+      }
+    }
+    this.dirtyFaces.clear();
+  }
+
+  /**
+   * Slot s: stroke `owner`'s constraint at mirror direction this.mirror with μ = `mu`, weighing
+   * `share` of a vertex (g and g² scaled by it: the row sums Σ g t and Σ g² of a weighted fit).
+   */
+  private setSlot(s: number, owner: number, mu: number, share: number): void {
     this.strokeOfSlot[s] = owner;
     this.rho.set(this.mirror, 3 * s);
     const g = this.viewScale(mu);
-    this.g[s] = g;
-    this.g2[s] = g * g;
+    this.g[s] = share * g;
+    this.g2[s] = share * g * g;
     const fine = cellOfDirection(this.cells, this.mirror[0], this.mirror[1], this.mirror[2]);
     const before = this.fineOfSlot[s];
     if (before !== fine) {
@@ -633,6 +878,7 @@ export class SpecularDesign {
       }
       list.push(s);
       this.fineOfSlot[s] = fine;
+      if (this.vertexOfSlot[s] >= 0) this.countVertexCell(fine, 1);
       const coarse = coarseCellOf(this.cells, fine);
       const count = (this.coarseCount.get(coarse) ?? 0) + 1;
       this.coarseCount.set(coarse, count);
@@ -641,8 +887,17 @@ export class SpecularDesign {
     this.dirtyCoarse.add(coarseCellOf(this.cells, fine));
   }
 
+  /** A painted vertex enters (+1) or leaves (−1) fine cell `fine`: the faces with samples there look again when it fills or empties. */
+  private countVertexCell(fine: number, change: number): void {
+    const count = (this.vertexCells.get(fine) ?? 0) + change;
+    if (count === 0) this.vertexCells.delete(fine);
+    else this.vertexCells.set(fine, count);
+    if (count === 0 || count === change) for (const f of this.facesOfCell.get(fine) ?? []) this.dirtyFaces.add(f);
+  }
+
   /** Slot s leaves fine cell `fine`. */
   private leaveFine(fine: number, s: number): void {
+    if (this.vertexOfSlot[s] >= 0) this.countVertexCell(fine, -1);
     const list = this.fineMembers.get(fine)!;
     const at = list.indexOf(s);
     list[at] = list[list.length - 1];
@@ -671,10 +926,13 @@ export class SpecularDesign {
 
   private retire(s: number): void {
     this.leaveFine(this.fineOfSlot[s], s);
-    this.slotOfVertex[this.vertexOfSlot[s]] = -1;
+    const v = this.vertexOfSlot[s];
+    if (v >= 0) {
+      this.slotOfVertex[v] = -1;
+      this.painted--;
+    }
     this.fineOfSlot[s] = -1;
     this.freeSlots.push(s);
-    this.painted--;
   }
 
   /** Whether a coarse cell and its eight neighbours all hold paint (an interior cell: one unit). */
@@ -788,6 +1046,7 @@ export class SpecularDesign {
    * entries, so the solve is the one a fresh design of the same strokes makes.
    */
   private refresh(cold: boolean): void {
+    this.settleFaces();
     this.refreshUnits();
     const occupied = (texel: number) => this.fineMembers.has(texel);
     const fineCount = 6 * this.cells * this.cells;
@@ -802,7 +1061,7 @@ export class SpecularDesign {
         continue;
       }
       // Members in vertex order, so sums and ties do not depend on the painting order.
-      list.sort((a, b) => this.vertexOfSlot[a] - this.vertexOfSlot[b]);
+      list.sort((a, b) => this.orderOfSlot[a] - this.orderOfSlot[b]);
       let w = 0, x = 0, y = 0, z = 0;
       for (const s of list) {
         const g2 = this.g2[s];
@@ -859,6 +1118,7 @@ export class SpecularDesign {
     if (cold) this.gram.clear();
     else this.gram.retain((cell) => this.weights[3 * cell] > 0 || this.weights[3 * cell + 1] > 0 || this.weights[3 * cell + 2] > 0);
     this.updateMatrix(rows, columns, created, removed, cold);
+    if (rows.size > 0 || columns.size > 0 || removed.length > 0) this.spreadStale = true;
     for (const cell of removed) this.freeCells.push(cell);
   }
 
@@ -1034,6 +1294,58 @@ export class SpecularDesign {
     return out;
   }
 
+  /**
+   * The spread prior's pairs (lightSpread.ts): the units of neighbouring lattice points (corners
+   * and samples) of every face with samples, where they differ; λ from their columns of A. A face
+   * whose corners reflect within half a cell of each other joins nothing: its corners' own rows
+   * already fill the cells between, so a broad sheen on a gently curved surface is solved as
+   * without the prior (and at its cost).
+   */
+  private spreadPrior(): LightSpread {
+    if (!this.spreadStale) return this.spread;
+    this.spreadStale = false;
+    const n = this.order.length, A = this.A, start = this.bucketStart;
+    const pairs = new Map<number, number>();
+    const cellCount = 6 * this.cells * this.cells;
+    const vertexUnits = new Map<number, boolean>();
+    const holdsVertex = (unit: number): boolean => {
+      let holds = vertexUnits.get(unit);
+      if (holds === undefined) vertexUnits.set(unit, (holds = this.members[unit].some((s) => this.vertexOfSlot[s] >= 0)));
+      return holds;
+    };
+    for (const { lattice } of this.faceSamples.values()) {
+      if (!lattice) continue;
+      for (const key of lattice.joins) {
+        const x = Math.floor(key / cellCount), ux = this.unitOfFine(x), uy = this.unitOfFine(key - x * cellCount);
+        // Two units that painted vertices are in are answered by their rows; the prior joins the lights of the holes.
+        if (ux === undefined || uy === undefined || ux === uy || (holdsVertex(ux) && holdsVertex(uy))) continue;
+        const p = this.position[ux], q = this.position[uy];
+        pairs.set(Math.min(p, q) * n + Math.max(p, q), 0);
+      }
+    }
+    if (pairs.size === 0) return (this.spread = LightSpread.none);
+    const norms = new Map<number, number>();
+    const norm = (p: number): number => {
+      let g = norms.get(p);
+      if (g === undefined) {
+        g = 0;
+        for (const block of this.columnBlocks[p]) for (let q = start[block]; q < start[block + 1]; q++) g += A[p * n + q] * A[p * n + q];
+        norms.set(p, g);
+      }
+      return g;
+    };
+    for (const key of pairs.keys()) {
+      const p = Math.floor(key / n);
+      pairs.set(key, SPREAD * Math.sqrt(norm(p) * norm(key - p * n)));
+    }
+    return (this.spread = LightSpread.fromPairs(n, pairs));
+  }
+
+  /** The spread prior of the last solve (canonical positions), for a solve that poses the lights' problem jointly. */
+  lightSpread(): LightSpread {
+    return this.spreadPrior();
+  }
+
   /** Per cell (canonical order) Σ g_i t_i / √W_c per channel, t_i = colour_i / k_s: the right-hand side. */
   private cellTargets(): Float64Array {
     const n = this.order.length;
@@ -1175,6 +1487,21 @@ export class SpecularDesign {
         f[i] += s;
       }
     }
+    // The spread prior wᵀ L w (lightSpread.ts): held lights pull on their joined neighbours in the block.
+    const spread = this.spreadPrior();
+    const spreads = !spread.empty;
+    const indexOf = new Int32Array(spreads ? n : 0).fill(-1);
+    const heldPull = new Float64Array(spreads ? m : 0);
+    if (spreads) {
+      for (let i = 0; i < m; i++) indexOf[vars[i]] = i;
+      for (let i = 0; i < m; i++) {
+        for (let k = spread.start[vars[i]]; k < spread.start[vars[i] + 1]; k++) {
+          const q = spread.neighbour[k];
+          if (indexOf[q] < 0) heldPull[i] += spread.weight[k] * previous[q];
+        }
+        f[i] += heldPull[i];
+      }
+    }
     const lowRank = (pi: number, pj: number): number => {
       let s = 0;
       for (let k = 0; k < rank; k++) s += Q![pi * rank + k] * Q![pj * rank + k];
@@ -1196,8 +1523,9 @@ export class SpecularDesign {
       entry(i, j) {
         const pi = vars[i], pj = vars[j];
         const ci = order[pi], cj = order[pj];
+        const prior = spreads ? spread.entry(pi, pj) : 0;
         const cached = gram.get(ci, cj);
-        if (cached !== undefined) return Q ? cached + lowRank(pi, pj) : cached;
+        if (cached !== undefined) return prior + (Q ? cached + lowRank(pi, pj) : cached);
         // Only rows where both columns have entries (K is 0 behind each light): the overlaps of
         // their row ranges, which are whole blocks, so these are the blocks both list.
         let sum = 0;
@@ -1209,7 +1537,7 @@ export class SpecularDesign {
           if (ri[u + 1] < rj[v + 1]) u += 2; else v += 2;
         }
         gram.set(ci, cj, sum);
-        return Q ? sum + lowRank(pi, pj) : sum;
+        return prior + (Q ? sum + lowRank(pi, pj) : sum);
       },
       gradient(x, w) {
         residual.set(b);
@@ -1233,6 +1561,17 @@ export class SpecularDesign {
           for (let i = 0; i < m; i++) {
             let s = fExtra[i];
             for (let k = 0; k < rank; k++) s -= Q[vars[i] * rank + k] * lit[k];
+            w[i] += s;
+          }
+        }
+        if (spreads) {
+          for (let i = 0; i < m; i++) {
+            const p = vars[i];
+            let s = heldPull[i] - spread.diagonal[p] * x[i];
+            for (let k = spread.start[p]; k < spread.start[p + 1]; k++) {
+              const j = indexOf[spread.neighbour[k]];
+              if (j >= 0) s += spread.weight[k] * x[j];
+            }
             w[i] += s;
           }
         }
@@ -1305,7 +1644,11 @@ export class SpecularDesign {
 
   /** The unit (cell) painted slot s counts in. */
   private unitOfSlot(s: number): number {
-    const fine = this.fineOfSlot[s];
+    return this.unitOfFine(this.fineOfSlot[s]);
+  }
+
+  /** The unit (cell) of the painted points in fine cell `fine`. */
+  private unitOfFine(fine: number): number {
     const unit = this.cellOfTexel.get(fine);
     return unit !== undefined ? unit : this.cellOfTexel.get(6 * this.cells * this.cells + coarseCellOf(this.cells, fine))!;
   }

@@ -34,12 +34,16 @@ export function mirrorDirection(nx: number, ny: number, nz: number, vx: number, 
  * behind it).
  */
 export function vertexMirror(mesh: TriangleMesh, v: number, eye: Vec3, rotation: QuaternionLike | null, out: Float64Array): number {
-  const { positions: p, normals: nrm } = mesh;
-  let nx = nrm[3 * v], ny = nrm[3 * v + 1], nz = nrm[3 * v + 2];
+  const { positions: p, normals: n } = mesh;
+  return pointMirror(p[3 * v], p[3 * v + 1], p[3 * v + 2], n[3 * v], n[3 * v + 1], n[3 * v + 2], eye, rotation, out);
+}
+
+/** vertexMirror of a surface point at (px, py, pz) with normal (nx, ny, nz) (not necessarily unit). */
+export function pointMirror(px: number, py: number, pz: number, nx: number, ny: number, nz: number, eye: Vec3, rotation: QuaternionLike | null, out: Float64Array): number {
   const nl = Math.hypot(nx, ny, nz);
   if (!(nl > 0)) return 0;
   nx /= nl; ny /= nl; nz /= nl;
-  let vx = eye[0] - p[3 * v], vy = eye[1] - p[3 * v + 1], vz = eye[2] - p[3 * v + 2];
+  let vx = eye[0] - px, vy = eye[1] - py, vz = eye[2] - pz;
   const vl = Math.hypot(vx, vy, vz);
   if (!(vl > 0)) return 0;
   vx /= vl; vy /= vl; vz /= vl;
