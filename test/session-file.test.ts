@@ -105,6 +105,40 @@ describe('unknown fields', () => {
   });
 });
 
+describe('background and camera', () => {
+  it('are read with their defaults (exposure 0 EV, field of view 35°), written back, and absent when absent', () => {
+    const s = parseSession(JSON.stringify({ ...HEAD, background: { image: 'plates/coffee.png' }, camera: { position: [0, 0.5, 3], target: [0, 0.1, 0] } }), FILE);
+    expect(s.background).toStrictEqual({ image: 'plates/coffee.png', exposure: 0 });
+    expect(s.camera).toStrictEqual({ position: [0, 0.5, 3], target: [0, 0.1, 0], fov: 35 });
+    const written = JSON.parse(serializeSession(s));
+    expect(written.background).toStrictEqual({ image: 'plates/coffee.png', exposure: 0 });
+    expect(written.camera).toStrictEqual({ position: [0, 0.5, 3], target: [0, 0.1, 0], fov: 35 });
+    expect(parseSession(serializeSession(s), FILE)).toStrictEqual(s);
+    const bare = parseSession(JSON.stringify(HEAD), FILE);
+    expect(bare.background).toBeUndefined();
+    expect(bare.camera).toBeUndefined();
+    expect(Object.keys(JSON.parse(serializeSession(bare)))).not.toContain('background');
+  });
+
+  it('keep their unknown fields (fast-check, seed 12)', () => {
+    const num = fc.double({ min: -100, max: 100, noNaN: true, noDefaultInfinity: true });
+    const arbitrary = fc.record({
+      image: fc.string({ minLength: 1, maxLength: 30 }),
+      exposure: fc.double({ min: -20, max: 20, noNaN: true }),
+      position: fc.tuple(num, num, num),
+      fov: fc.double({ min: 1, max: 150, noNaN: true }),
+      note: fc.option(fc.jsonValue(), { nil: undefined }),
+    });
+    fc.assert(fc.property(arbitrary, (a) => {
+      const camera = { position: a.position, target: [a.position[0] + 1, a.position[1], a.position[2]], fov: a.fov, ...(a.note === undefined ? {} : { lens: a.note }) };
+      const s = parseSession(JSON.stringify({ ...HEAD, background: { image: a.image, exposure: a.exposure, ...(a.note === undefined ? {} : { credit: a.note }) }, camera }), FILE);
+      expect(parseSession(serializeSession(s), FILE)).toStrictEqual(s);
+      expect(s.background!.image).toBe(a.image);
+      if (a.note !== undefined) expect(JSON.parse(serializeSession(s)).background.credit).toStrictEqual(JSON.parse(JSON.stringify(a.note)));
+    }), { seed: 12, numRuns: 100 });
+  });
+});
+
 describe('serializeSession', () => {
   it('solver.coupled: on when absent (and then not written), false kept and written back', () => {
     expect(parseSession(JSON.stringify(HEAD), FILE).solver.coupled).toBe(true);
@@ -218,6 +252,14 @@ describe('bad fields → SessionError naming the file and field', () => {
     ['specular without eye', { ...HEAD, strokes: [stroke({ kind: 'specular' })] }, 'strokes[0].eye', /missing/],
     ['eye of 2', { ...HEAD, strokes: [stroke({ kind: 'specular', eye: [0, 1] })] }, 'strokes[0].eye', /expected 3 numbers, got 2/],
     ['stroke rotation zero', { ...HEAD, strokes: [stroke({ rotation: [0, 0, 0, 0] })] }, 'strokes[0].rotation', /zero length/],
+    ['background a string', { ...HEAD, background: 'plate.jpg' }, 'background', /expected an object/],
+    ['background without image', { ...HEAD, background: { exposure: 1 } }, 'background.image', /missing/],
+    ['background exposure a string', { ...HEAD, background: { image: 'p.jpg', exposure: '+1' } }, 'background.exposure', /finite number/],
+    ['camera without target', { ...HEAD, camera: { position: [0, 0, 3] } }, 'camera.target', /missing/],
+    ['camera position of 2', { ...HEAD, camera: { position: [0, 3], target: [0, 0, 0] } }, 'camera.position', /expected 3 numbers, got 2/],
+    ['camera fov 0', { ...HEAD, camera: { position: [0, 0, 3], target: [0, 0, 0], fov: 0 } }, 'camera.fov', /from 1 to 150/],
+    ['camera fov 180', { ...HEAD, camera: { position: [0, 0, 3], target: [0, 0, 0], fov: 180 } }, 'camera.fov', /from 1 to 150/],
+    ['camera looking at itself', { ...HEAD, camera: { position: [1, 2, 3], target: [1, 2, 3] } }, 'camera.target', /is the camera's position/],
   ])('%s', (_name, json, field, reason) => {
     const error = sessionError(json);
     expect(error.fileName).toBe(FILE);

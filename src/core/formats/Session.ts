@@ -55,6 +55,27 @@ export function isCoupled(solver: SolverSettings): boolean {
   return solver.coupled !== false;
 }
 
+/** The photograph behind the model (docs/contract.md `background`). */
+export interface Background {
+  /** Path relative to the session file. */
+  image: string;
+  /** EV: the plate's radiance is its linear pixel value × 2^exposure. */
+  exposure: number;
+  extra?: Record<string, unknown>;
+}
+
+/** The view the app opens in (docs/contract.md `camera`). */
+export interface CameraSettings {
+  position: Vec3;
+  target: Vec3;
+  /** Vertical field of view, degrees (of the plate's frame when there is one). */
+  fov: number;
+  extra?: Record<string, unknown>;
+}
+
+/** The vertical field of view the app opens with when a session names none (degrees). */
+export const DEFAULT_FOV = 35;
+
 export interface Session {
   /** Path relative to the session file, or "builtin:NAME". */
   mesh: string;
@@ -63,6 +84,8 @@ export interface Session {
   solver: SolverSettings;
   rotation: Quaternion;
   strokes: Stroke[];
+  background?: Background;
+  camera?: CameraSettings;
   /** Top-level fields this version does not know, written back unchanged. */
   extra?: Record<string, unknown>;
 }

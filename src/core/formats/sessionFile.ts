@@ -5,7 +5,7 @@
 // Errors are SessionErrors naming the file and the field path, e.g.
 //   "s.ibsession.json: strokes[0].color: expected 3 numbers, got 2".
 
-import { defaultSession, SESSION_FORMAT, SESSION_VERSION, type Material, type Session, type SolverSettings, type Stroke, type TransferSettings } from './Session.ts';
+import { defaultSession, DEFAULT_FOV, SESSION_FORMAT, SESSION_VERSION, type Background, type CameraSettings, type Material, type Session, type SolverSettings, type Stroke, type TransferSettings } from './Session.ts';
 import type { Quaternion, SurfacePoint, Vec3 } from '../math/geometry.ts';
 import { SessionError } from './SessionError.ts';
 import { MAX_SH_BANDS } from '../sh/basis.ts';
@@ -18,7 +18,11 @@ type JsonObject = Record<string, unknown>;
 /** A path point may carry unknown fields too; they are kept like everywhere else. */
 export type SurfacePointWithExtra = SurfacePoint & { extra?: Record<string, unknown> };
 
-const TOP_KEYS = ['format', 'version', 'mesh', 'material', 'transfer', 'solver', 'rotation', 'strokes'];
+const TOP_KEYS = ['format', 'version', 'mesh', 'material', 'transfer', 'solver', 'rotation', 'strokes', 'background', 'camera'];
+const BACKGROUND_KEYS = ['image', 'exposure'];
+const CAMERA_KEYS = ['position', 'target', 'fov'];
+/** Field of view, degrees: narrower than a long telephoto's, wider than a fisheye's, is an error. */
+const MIN_FOV = 1, MAX_FOV = 150;
 const MATERIAL_KEYS = ['albedo', 'specular', 'shininess'];
 const TRANSFER_KEYS = ['shadows', 'samples', 'bounces'];
 const SOLVER_KEYS = ['bands', 'nonNegative', 'adaptive', 'coupled'];
@@ -168,6 +172,36 @@ function parseSolver(r: FieldReader, value: unknown, defaults: SolverSettings): 
   return solver;
 }
 
+function parseBackground(r: FieldReader, value: unknown): Background | undefined {
+  if (value === undefined) return undefined;
+  const obj = r.object(value, 'background');
+  if (obj.image === undefined) r.fail('background.image', 'missing (the photograph\'s path, relative to the session)');
+  const background: Background = {
+    image: r.string(obj.image, 'background.image'),
+    exposure: obj.exposure === undefined ? 0 : r.number(obj.exposure, 'background.exposure'),
+  };
+  const extra = r.extra(obj, BACKGROUND_KEYS);
+  if (extra) background.extra = extra;
+  return background;
+}
+
+function parseCamera(r: FieldReader, value: unknown): CameraSettings | undefined {
+  if (value === undefined) return undefined;
+  const obj = r.object(value, 'camera');
+  for (const key of ['position', 'target'] as const) if (obj[key] === undefined) r.fail(`camera.${key}`, 'missing (three numbers)');
+  const camera: CameraSettings = {
+    position: r.vec3(obj.position, 'camera.position'),
+    target: r.vec3(obj.target, 'camera.target'),
+    fov: obj.fov === undefined ? DEFAULT_FOV : r.number(obj.fov, 'camera.fov'),
+  };
+  if (camera.fov < MIN_FOV || camera.fov > MAX_FOV) r.fail('camera.fov', `expected degrees from ${MIN_FOV} to ${MAX_FOV}, got ${camera.fov}`);
+  const [p, t] = [camera.position, camera.target];
+  if (p[0] === t[0] && p[1] === t[1] && p[2] === t[2]) r.fail('camera.target', 'is the camera\'s position (the camera must look somewhere)');
+  const extra = r.extra(obj, CAMERA_KEYS);
+  if (extra) camera.extra = extra;
+  return camera;
+}
+
 function parseStroke(r: FieldReader, value: unknown, field: string): Stroke {
   const obj = r.object(value, field);
   if (obj.id === undefined) r.fail(`${field}.id`, 'missing (every stroke needs an id)');
@@ -269,6 +303,10 @@ export function parseSession(text: string, fileName: string): Session {
       session.strokes.push(stroke);
     });
   }
+  const background = parseBackground(r, top.background);
+  if (background) session.background = background;
+  const camera = parseCamera(r, top.camera);
+  if (camera) session.camera = camera;
   const extra = r.extra(top, TOP_KEYS);
   if (extra) session.extra = extra;
   return session;
@@ -305,6 +343,8 @@ export function serializeSession(session: Session): string {
     solver: withExtra({ bands: v.bands, nonNegative: v.nonNegative, adaptive: v.adaptive, ...(v.coupled === false ? { coupled: false } : {}) }, v.extra),
     rotation: session.rotation,
     strokes: session.strokes.map(strokeJson),
+    ...(session.background ? { background: withExtra({ image: session.background.image, exposure: session.background.exposure }, session.background.extra) } : {}),
+    ...(session.camera ? { camera: withExtra({ position: session.camera.position, target: session.camera.target, fov: session.camera.fov }, session.camera.extra) } : {}),
   }, session.extra);
   return prettyJson(json, '') + '\n';
 }
