@@ -10,7 +10,7 @@
 
 import type { Material, Session, SolverSettings, Stroke, TransferSettings } from '../core/formats/Session.ts';
 import type { Quaternion } from '../core/math/geometry.ts';
-import type { DesignState } from './DesignState.ts';
+import type { DesignState, LoadedPlate } from './DesignState.ts';
 import { History } from './History.ts';
 import { DEFAULT_SPECULAR_FACE_SIZE } from '../core/specular/SpecularMaterial.ts';
 
@@ -28,6 +28,8 @@ export type DesignEdit =
   | { kind: 'rotation'; rotation: Quaternion }
   /** The specular cube's smallest face size (session `"specular": {"faceSize": N}`, SpecularMaterial.ts). */
   | { kind: 'specularFaceSize'; faceSize: number }
+  /** A photograph behind the model (null: none), at `exposure` EV (session `background`). */
+  | { kind: 'background'; plate: LoadedPlate | null; exposure: number }
   /** Another model, or a session opened from a file: the whole state at once. */
   | { kind: 'replace'; state: DesignState };
 
@@ -51,7 +53,7 @@ function indexOfStroke(session: Session, id: string): number {
 }
 
 function withSessionChange(state: DesignState, change: Partial<Session>): DesignState {
-  return { model: state.model, session: { ...state.session, ...change } };
+  return { ...state, session: { ...state.session, ...change } };
 }
 
 /**
@@ -103,6 +105,20 @@ export function applyEdit(state: DesignState, edit: DesignEdit): DesignState {
       const kept = settings && typeof settings === 'object' && !Array.isArray(settings) ? (settings as Record<string, unknown>) : {};
       if (kept.faceSize === edit.faceSize || (kept.faceSize === undefined && edit.faceSize === DEFAULT_SPECULAR_FACE_SIZE)) return state;
       return withSessionChange(state, { extra: { ...session.extra, specular: { ...kept, faceSize: edit.faceSize } } });
+    }
+    case 'background': {
+      const { plate, exposure } = edit;
+      if (plate === (state.plate ?? null) && (plate === null || exposure === session.background?.exposure)) return state;
+      const next: DesignState = { model: state.model, session: { ...session } };
+      if (!plate) {
+        delete next.session.background;
+        return next;
+      }
+      next.plate = plate;
+      // (the fields kept from loading stay with the same photograph)
+      const kept = session.background?.image === plate.ref ? session.background : {};
+      next.session.background = { ...kept, image: plate.ref, exposure };
+      return next;
     }
     case 'replace':
       return edit.state;

@@ -5,6 +5,7 @@ import type { Session, Stroke } from '../core/formats/Session.ts';
 import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
 import type { TransferOptions } from '../core/prt/transferOptions.ts';
 import type { StoredModel } from './autosave.ts';
+import type { RGBImage } from '../core/specular/cubeLayouts.ts';
 
 export interface LoadedModel {
   /** "builtin:NAME", or the file name it was read from (the session's `mesh` may be a path to it). */
@@ -14,9 +15,21 @@ export interface LoadedModel {
   files?: StoredModel['files'];
 }
 
+/** A photograph behind the model (session `background`), decoded. */
+export interface LoadedPlate {
+  /** The file name it was read from (the session's `background.image`). */
+  ref: string;
+  /** Linear RGB, row 0 at the top, at most the GPU's texture size (plateFiles.ts). */
+  image: RGBImage;
+  /** An HDR or EXR plate (linear radiance), not an 8-bit photograph. */
+  hdr: boolean;
+}
+
 export interface DesignState {
   model: LoadedModel;
   session: Session;
+  /** The plate session.background names, once its file is open (absent: none, or not opened yet). */
+  plate?: LoadedPlate;
 }
 
 /** The transfer a state needs: computed at the solver's largest band count. */
@@ -30,7 +43,7 @@ export function transferCovers(have: TransferOptions, want: TransferOptions): bo
 }
 
 export function withSession(state: DesignState, change: Partial<Session>): DesignState {
-  return { model: state.model, session: { ...state.session, ...change } };
+  return { ...state, session: { ...state.session, ...change } };
 }
 
 export function withStrokes(state: DesignState, strokes: Stroke[]): DesignState {

@@ -1,0 +1,60 @@
+// The photograph behind the model: a half-float texture of its linear radiance drawn into the
+// plate's frame of the viewport (plateFrame.ts) before the model, through the display transform.
+
+import { DataTexture, DataUtils, GLSL3, HalfFloatType, LinearFilter, RGBAFormat, ShaderMaterial, type WebGLRenderer } from 'three';
+import { FullScreenQuad } from 'three/examples/jsm/postprocessing/Pass.js';
+import type { RGBImage } from '../core/specular/cubeLayouts.ts';
+import { backgroundPlateFragmentShader, backgroundPlateVertexShader } from './backgroundPlate.glsl.ts';
+
+export class BackgroundPlate {
+  private readonly material = new ShaderMaterial({
+    glslVersion: GLSL3,
+    vertexShader: backgroundPlateVertexShader,
+    fragmentShader: backgroundPlateFragmentShader,
+    uniforms: { uPlate: { value: null }, uPlateGain: { value: 1 }, uExposureGain: { value: 1 } },
+    depthTest: false,
+    depthWrite: false,
+  });
+  private readonly quad = new FullScreenQuad(this.material);
+  private texture: DataTexture | null = null;
+  /** The plate shown (null: none), in pixels. */
+  image: RGBImage | null = null;
+
+  /** Shows `image` (linear RGB, row 0 at the top; null removes the plate). */
+  setImage(image: RGBImage | null): void {
+    this.texture?.dispose();
+    this.texture = null;
+    this.image = image;
+    if (image) {
+      const { width, height, data } = image;
+      const half = new Uint16Array(4 * width * height);
+      const one = DataUtils.toHalfFloat(1);
+      for (let p = 0; p < width * height; p++) {
+        half[4 * p] = DataUtils.toHalfFloat(data[3 * p]);
+        half[4 * p + 1] = DataUtils.toHalfFloat(data[3 * p + 1]);
+        half[4 * p + 2] = DataUtils.toHalfFloat(data[3 * p + 2]);
+        half[4 * p + 3] = one;
+      }
+      this.texture = new DataTexture(half, width, height, RGBAFormat, HalfFloatType);
+      this.texture.magFilter = LinearFilter;
+      this.texture.minFilter = LinearFilter;
+      this.texture.needsUpdate = true;
+    }
+    this.material.uniforms.uPlate.value = this.texture;
+  }
+
+  /** EV: the plate's radiance is its pixel value × 2^exposure. */
+  setPlateExposure(exposure: number): void {
+    this.material.uniforms.uPlateGain.value = 2 ** exposure;
+  }
+
+  /** The viewport's exposure (the display transform's gain, as the model's). */
+  setExposure(exposure: number): void {
+    this.material.uniforms.uExposureGain.value = 2 ** exposure;
+  }
+
+  /** Draws the plate into the renderer's current viewport. */
+  draw(renderer: WebGLRenderer): void {
+    if (this.texture) this.quad.render(renderer);
+  }
+}
