@@ -11,6 +11,9 @@ import { pathTracerMaterial } from '../render/pathTracerMaterial.ts';
 import type { SurfaceHit } from '../render/SurfacePicker.ts';
 import { Viewport } from '../render/Viewport.ts';
 import { bindCommands } from './commands.ts';
+import { Backdrop } from './Backdrop.ts';
+import { ColorPicking } from './ColorPicking.ts';
+import { DEFAULT_FOV } from '../core/formats/Session.ts';
 import { installDebugHook } from './debugHook.ts';
 import type { DesignEdit, DesignSteps } from './DesignDocument.ts';
 import { DocumentEditor } from './DocumentEditor.ts';
@@ -64,6 +67,8 @@ export class App {
   private readonly selection: StrokeSelection;
   private readonly rotationControl: RotationController;
   private readonly files: FileActions;
+  private readonly backdrop: Backdrop;
+  private readonly colorPicking: ColorPicking;
   private readonly exports: ExportActions;
   private readonly pathTraced: PathTracedMode;
   private readonly pathTracedControls: PathTracedControls;
@@ -74,7 +79,7 @@ export class App {
     const { ui, status, viewport, engine } = this;
     this.prefs = readPrefs({
       brushColor: ui.brushColor.value, brushIntensity: 1, brushRadius: Number(ui.brushRadius.value), exposure: 0,
-      immediate: true, showStrokes: true, showPanorama: false, showCross: false, shownPart: 'environment',
+      immediate: true, showStrokes: true, showPanorama: false, showCross: false, shownPart: 'environment', fieldOfView: DEFAULT_FOV, lockCamera: false,
     });
     const editor = new DocumentEditor(engine, status, () => this.prefs.immediate);
     this.editor = editor;
@@ -104,7 +109,23 @@ export class App {
         if (this.tools.tool !== 'select') this.tools.set('select');
       },
     });
-    this.files = new FileActions({ status, state, commit, ready: () => engine.ready });
+    this.backdrop = new Backdrop({
+      status, viewport, controls: ui, state, commit,
+      viewChanged: (fieldOfView, locked) => {
+        this.prefs.fieldOfView = fieldOfView;
+        this.prefs.lockCamera = locked;
+        writePrefs(this.prefs);
+      },
+    });
+    this.files = new FileActions({
+      status, state, commit, ready: () => engine.ready,
+      openBackground: (file) => void this.backdrop.open(file),
+      camera: () => ({ ...viewport.getPose(), fov: viewport.fieldOfView }),
+      showCamera: (camera) => {
+        this.backdrop.setView(camera.fov, this.prefs.lockCamera);
+        viewport.setPose(camera);
+      },
+    });
     this.pathTraced = new PathTracedMode(viewport, {
       geometry: () => engine.view?.geometry ?? null,
       environment: () => this.exports.exportedEnvironment(),
@@ -158,6 +179,7 @@ export class App {
       this.panel.showSession(shown.session);
       this.specularPanel.showSession(shown.session);
       this.panel.showModel(shown.model);
+      this.backdrop.show(shown);
       this.selection.follow(shown);
     });
     editor.on('previewed', (previewed) => this.strokeList.show(previewed.session.strokes));
@@ -172,10 +194,25 @@ export class App {
       const current = this.editor.state;
       if (current) setPref('camera', { model: current.session.mesh, pose: viewport.getPose() });
     });
+    this.colorPicking = new ColorPicking({
+      status, viewport, viewportWrap: ui.viewportWrap, button: ui.pickColor, ring: ui.pickRing, pick,
+      exposure: () => this.prefs.exposure,
+      plateExposure: () => this.editor.state?.session.background?.exposure ?? 0,
+      brushActive: () => this.painting.active,
+      overCorner: () => this.rotationControl.trackball.over,
+      setBrush: (hex, intensity) => {
+        if (this.selection.selected) this.selection.select(null); // the pick is for what is painted next
+        ui.brushColor.value = hex;
+        ui.brushIntensity.value = String(intensity);
+        this.prefs.brushColor = hex;
+        setPref('brushIntensity', intensity);
+      },
+    });
+    this.backdrop.setView(this.prefs.fieldOfView, this.prefs.lockCamera);
     this.applyDisplayPrefs();
     bindCommands({
       ui, status, engine, editor, files: this.files, exports: this.exports, tools: this.tools, selection: this.selection,
-      rotation: this.rotationControl, painting: this.painting, viewport, help: this.help, pathTraced: this.pathTracedControls,
+      rotation: this.rotationControl, painting: this.painting, viewport, help: this.help, pathTraced: this.pathTracedControls, colorPicking: this.colorPicking,
       busy: () => this.busy,
     });
     bindFileDrop(ui.viewportWrap, (files) => this.files.openFiles(files));
@@ -223,6 +260,7 @@ export class App {
     viewport.material.setExposure(prefs.exposure);
     viewport.material.setShowStrokes(prefs.showStrokes);
     viewport.corner.setExposure(prefs.exposure);
+    viewport.plate.setExposure(prefs.exposure);
     this.pathTraced.setExposure(prefs.exposure);
     this.lightViews.showPrefs(prefs);
     if (prefs.immediate && this.engine.stale) this.engine.solve();

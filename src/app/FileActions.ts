@@ -4,7 +4,8 @@
 // and saving the session. A file that cannot be read leaves the design as it was and says why.
 
 import { parseSession, serializeSession } from '../core/formats/sessionFile.ts';
-import type { Session } from '../core/formats/Session.ts';
+import type { CameraSettings, Session } from '../core/formats/Session.ts';
+import { isPlateFileName } from './plateFiles.ts';
 import type { DesignEdit } from './DesignDocument.ts';
 import type { DesignState, LoadedModel } from './DesignState.ts';
 import { baseName, download, isMeshFileName, modelFromFiles } from './files.ts';
@@ -19,6 +20,12 @@ export interface FileActionsHost {
   commit(edit: DesignEdit): Promise<void>;
   /** Whether the light transport is ready (a model opened before it is says so itself). */
   ready(): boolean;
+  /** An image file opened or dropped: the background (Backdrop.ts). */
+  openBackground(file: File): void;
+  /** The view now, as a session's `camera`. */
+  camera(): CameraSettings;
+  /** Puts the view where a session's `camera` says. */
+  showCamera(camera: CameraSettings): void;
 }
 
 export class FileActions {
@@ -50,7 +57,8 @@ export class FileActions {
       }
       return;
     }
-    await host.commit({ kind: 'replace', state: { model, session: { ...current.session, mesh: model.ref, strokes: [], rotation: [0, 0, 0, 1] } } });
+    // (the photograph behind, if any, stays: another model goes into the same picture)
+    await host.commit({ kind: 'replace', state: { ...current, model, session: { ...current.session, mesh: model.ref, strokes: [], rotation: [0, 0, 0, 1] } } });
     if (host.ready()) host.status.show(`Opened ${model.ref}: ${describeMesh(model)}. Undo brings the previous model back.`);
   }
 
@@ -65,32 +73,43 @@ export class FileActions {
       host.status.error(`Could not open the session: ${(error as Error).message}. Nothing was changed.`);
       return;
     }
+    // The photograph the session names, when it is the one open now, stays.
+    const withPlate = (state: DesignState): DesignState =>
+      current.plate && session.background && baseName(session.background.image).toLowerCase() === current.plate.ref.toLowerCase() ? { ...state, plate: current.plate } : state;
     try {
-      if (session.mesh.startsWith(BUILTIN_PREFIX)) await host.commit({ kind: 'replace', state: sessionOn(session, builtinModel(session.mesh), file.name) });
-      else if (namesModel(session, current.model)) await host.commit({ kind: 'replace', state: sessionOn(session, current.model, file.name) });
+      if (session.mesh.startsWith(BUILTIN_PREFIX)) await host.commit({ kind: 'replace', state: withPlate(sessionOn(session, builtinModel(session.mesh), file.name)) });
+      else if (namesModel(session, current.model)) await host.commit({ kind: 'replace', state: withPlate(sessionOn(session, current.model, file.name)) });
       else {
         this.pending = { session, fileName: file.name };
         host.status.show(`${file.name} is painted on "${baseName(session.mesh)}": open that model file (Open model) to apply it.`);
         return;
       }
+      if (session.camera) host.showCamera(session.camera);
       host.status.show(`Opened ${file.name}: ${plural(session.strokes.length, 'stroke')}.`);
     } catch (error) {
       host.status.error(`Could not open the session: ${(error as Error).message}. Nothing was changed.`);
     }
   }
 
-  /** Files dropped or picked together: a session on its own opens as one, anything else as a model. */
+  /**
+   * Files dropped or picked together: a session on its own opens as one, an image on its own as
+   * the background, anything else as a model.
+   */
   openFiles(files: File[]): void {
     if (files.length === 0) return;
     const session = files.find((f) => f.name.toLowerCase().endsWith('.json'));
-    if (session && !files.some((f) => isMeshFileName(f.name))) void this.openSession(session);
+    const meshes = files.some((f) => isMeshFileName(f.name));
+    if (session && !meshes) void this.openSession(session);
+    else if (!meshes && isPlateFileName(files[0].name)) this.host.openBackground(files[0]);
     else void this.openModel(files);
   }
 
   saveSession(): void {
     const state = this.host.state();
     if (!state) return;
-    download('design.ibsession.json', serializeSession(state.session), 'application/json');
+    // With a photograph behind the model, the view matched to it is part of the design.
+    const session = state.session.background ? { ...state.session, camera: { ...state.session.camera, ...this.host.camera() } } : state.session;
+    download('design.ibsession.json', serializeSession(session), 'application/json');
     this.host.status.show(`Saved design.ibsession.json (${plural(state.session.strokes.length, 'stroke')}, model ${state.session.mesh}).`);
   }
 }

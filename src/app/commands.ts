@@ -9,6 +9,7 @@ import type { ExportActions } from './ExportActions.ts';
 import type { FileActions } from './FileActions.ts';
 import { bindKeys } from './keyboard.ts';
 import type { Painting } from './Painting.ts';
+import type { ColorPicking } from './ColorPicking.ts';
 import type { RotationController } from './RotationController.ts';
 import type { StrokeSelection } from './StrokeSelection.ts';
 import type { ToolSwitch } from './ToolSwitch.ts';
@@ -32,6 +33,7 @@ export interface CommandTargets {
   viewport: Viewport;
   help: HelpOverlay;
   pathTraced: PathTracedControls;
+  colorPicking: ColorPicking;
   /** A drag or a stroke holds the design. */
   busy(): boolean;
 }
@@ -69,7 +71,7 @@ export function bindCommands(t: CommandTargets): void {
     redo,
     saveSession: () => files.saveSession(),
     escape: () => {
-      if (t.rotation.cancel() || selection.tool.cancel()) return;
+      if (t.rotation.cancel() || selection.tool.cancel() || t.colorPicking.cancel()) return;
       if (status.cancelRunning()) return;
       if (t.help.open) t.help.toggle(false);
       else if (selection.selected) selection.select(null);
@@ -88,5 +90,6 @@ export function bindCommands(t: CommandTargets): void {
     frameModel: () => t.viewport.frameModel(),
     togglePathTraced: () => t.pathTraced.toggle(),
     toggleHelp: () => t.help.toggle(),
+    pickColor: () => t.colorPicking.arm(),
   });
 }

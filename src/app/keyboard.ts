@@ -21,6 +21,8 @@ export interface KeyActions {
   frameModel(): void;
   togglePathTraced(): void;
   toggleHelp(): void;
+  /** I: Pick color (the next click on the viewport). */
+  pickColor(): void;
 }
 
 const NON_TEXT_INPUTS = ['checkbox', 'radio', 'range', 'color', 'button', 'submit', 'file'];
@@ -53,6 +55,7 @@ export function bindKeys(actions: KeyActions): void {
     else if (key === 'e') actions.exportEnvironment();
     else if (key === 'f') actions.frameModel();
     else if (key === 'p') actions.togglePathTraced();
+    else if (key === 'i') actions.pickColor();
     else if (e.key === '?') actions.toggleHelp();
     else handled = false;
     if (handled && (mod || e.key !== 'Escape')) e.preventDefault();

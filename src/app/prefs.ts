@@ -20,6 +20,10 @@ export interface Prefs {
   shownPart: EnvironmentPart;
   /** The last camera, and the session mesh it looked at. */
   camera?: { model: string; pose: CameraPose };
+  /** Vertical field of view, degrees (of the photograph's height when there is one). */
+  fieldOfView: number;
+  /** Orbiting, panning and zooming off (a view matched to a photograph stays). */
+  lockCamera: boolean;
 }
 
 const isNumber = (v: unknown): v is number => typeof v === 'number' && Number.isFinite(v);
@@ -41,6 +45,8 @@ export function readPrefs(defaults: Prefs): Prefs {
     showPanorama: take('showPanorama', isBool),
     showCross: take('showCross', isBool),
     shownPart: take('shownPart', (v) => v === 'environment' || v === 'diffuse' || v === 'specular'),
+    fieldOfView: take('fieldOfView', (v) => isNumber(v) && v >= 1 && v <= 150),
+    lockCamera: take('lockCamera', isBool),
     camera: camera && typeof camera.model === 'string' && isVec3(camera.pose?.position) && isVec3(camera.pose?.target) ? camera : undefined,
   };
 }

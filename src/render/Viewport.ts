@@ -25,6 +25,10 @@ import type { PathTracedPreview } from './PathTracedPreview.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
 import type { Quaternion } from '../core/math/geometry.ts';
 import type { PaintingView } from '../core/strokes/paintingView.ts';
+import type { RGBImage } from '../core/specular/cubeLayouts.ts';
+import { DEFAULT_FOV } from '../core/formats/Session.ts';
+import { plateFrame, viewFieldOfView, type Rect } from '../core/compositing/plateFrame.ts';
+import { BackgroundPlate } from './BackgroundPlate.ts';
 
 /** Background, as the sRGB code values the page's CSS uses for the viewport (#2a2d33). */
 export const VIEWPORT_BACKGROUND_SRGB = [0x2a, 0x2d, 0x33] as const;
@@ -47,13 +51,17 @@ export interface CameraPose {
 
 export class Viewport {
   readonly renderer: WebGLRenderer;
-  readonly camera = new PerspectiveCamera(35, 1, 0.01, 100);
+  readonly camera = new PerspectiveCamera(DEFAULT_FOV, 1, 0.01, 100);
   readonly controls: OrbitControls;
   readonly specular = new SpecularCubeTexture();
   readonly material = new PrtMaterial(this.specular.uniforms);
   readonly corner = new CornerSphere(this.specular.lightUniforms);
   readonly flight: CameraFlight;
   readonly cursor = new BrushCursor();
+  /** The photograph behind the model (setPlate), drawn into its frame before the model. */
+  readonly plate = new BackgroundPlate();
+  /** Vertical field of view, degrees: of the plate's frame when there is a plate, else of the view. */
+  private frameFov = DEFAULT_FOV;
   private readonly scene = new Scene();
   private model: { mesh: Mesh; view: ModelView } | null = null;
   private readonly frame = new FrameBatch(() => this.render());
@@ -207,6 +215,44 @@ export class Viewport {
     return CornerSphere.normalisedPoint(clientX, clientY, { left: rect.left, top: rect.top, width: this.width, height: this.height }, anywhere);
   }
 
+  /** Shows a photograph behind the model (linear RGB, row 0 at the top; null: none), fitted whole (plateFrame.ts). */
+  setPlate(image: RGBImage | null): void {
+    if (image === this.plate.image) return;
+    this.plate.setImage(image);
+    this.updateProjection();
+  }
+
+  /** The vertical field of view (degrees): of the plate's frame when there is a plate, else of the view. */
+  get fieldOfView(): number {
+    return this.frameFov;
+  }
+
+  set fieldOfView(degrees: number) {
+    this.frameFov = degrees;
+    this.updateProjection();
+  }
+
+  /** Where the plate's frame is in the view (CSS pixels from the canvas's top-left), or null without a plate. */
+  plateRect(): Rect | null {
+    const image = this.plate.image;
+    return image ? plateFrame(this.width, this.height, image.width, image.height) : null;
+  }
+
+  /** The plate pixel (x right, y down, fractional) under a client position, and plate pixels per CSS pixel; null off the plate. */
+  platePoint(clientX: number, clientY: number): { x: number; y: number; scale: number } | null {
+    const frame = this.plateRect(), image = this.plate.image;
+    if (!frame || !image) return null;
+    const rect = this.canvas.getBoundingClientRect();
+    const scale = image.width / frame.width;
+    const x = (clientX - rect.left - frame.x) * scale, y = (clientY - rect.top - frame.y) * scale;
+    return x >= 0 && y >= 0 && x < image.width && y < image.height ? { x, y, scale } : null;
+  }
+
+  /** The GPU's largest texture side (a plate is shrunk to it). */
+  get maxTextureSize(): number {
+    return this.renderer.capabilities.maxTextureSize;
+  }
+
   /** Draws on the next animation frame (once, however many ask before it). */
   requestRender(): void {
     this.frame.request();
@@ -222,6 +268,18 @@ export class Viewport {
       } else {
         this.traced.draw();
       }
+    } else if (this.plate.image) {
+      // The plate into its frame, then the model over it (and over the bars beside it).
+      const frame = this.plateRect()!;
+      const { renderer } = this;
+      renderer.autoClear = false;
+      renderer.clear();
+      renderer.setViewport(frame.x, this.height - frame.y - frame.height, frame.width, frame.height);
+      this.plate.draw(renderer);
+      renderer.setViewport(0, 0, this.width, this.height);
+      renderer.clearDepth();
+      renderer.render(this.scene, this.camera);
+      renderer.autoClear = true;
     } else {
       this.renderer.render(this.scene, this.camera);
     }
@@ -246,7 +304,14 @@ export class Viewport {
     this.width = width;
     this.height = height;
     this.renderer.setSize(width, height, false);
-    this.camera.aspect = width / height;
+    this.updateProjection();
+  }
+
+  /** The camera's aspect and field of view for the view's size, and the plate's frame in it (plateFrame.ts). */
+  private updateProjection(): void {
+    const frame = this.plateRect();
+    this.camera.aspect = this.width / this.height;
+    this.camera.fov = frame ? viewFieldOfView(this.frameFov, this.height, frame.height) : this.frameFov;
     this.camera.updateProjectionMatrix();
     this.requestRender();
   }

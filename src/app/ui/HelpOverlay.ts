@@ -8,6 +8,8 @@ export const SHORTCUTS: readonly [keys: string, what: string][] = [
   ['V', 'Select stroke'],
   ['R', 'Rotate lighting'],
   ['[  ]', 'Smaller / larger brush'],
+  ['I', 'Pick color: the next click on the photograph or the model sets the brush colour to the radiance shown there'],
+  ['Ctrl+click', 'Pick color at once, with a brush in hand'],
   ['Left-drag', 'Paint with the active brush'],
   ['Click a stroke', 'Select it (Select stroke); Brush color and intensity then recolour it; a specular stroke brings back the view it was painted from'],
   ['Drag a stroke', 'Slide it over the surface (Select stroke; a left-drag elsewhere orbits)'],

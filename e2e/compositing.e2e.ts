@@ -1,0 +1,151 @@
+// Journey 5 (paper §5, Figures 13–14): a photograph behind the model, shown whole and through the
+// same display transform as the model; colours picked from it become the brush, and painting with
+// one makes the model show the plate's colour; the field of view matches the camera to the
+// photograph; bad images are refused with the design kept.
+import { describe, expect, test } from 'vitest';
+import type { Page } from 'playwright-core';
+import {
+  BACKGROUND, channelDistance, cornerSquare, drag, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
+  waitForSolves, frames, type RGB, withApp,
+} from './harness.ts';
+
+let page: Page;
+let errors: string[];
+withApp((app) => ({ page, errors } = app));
+
+/** The synthetic plate: 800 × 500, four quadrants of known colours (8-bit sRGB), a thin white border. */
+const PLATE = { width: 800, height: 500 };
+const PATCHES: RGB[] = [[200, 120, 60], [60, 90, 160], [128, 128, 128], [80, 160, 90]];
+
+async function platePng(): Promise<Buffer> {
+  const bytes = await page.evaluate(async ({ width, height, patches }) => {
+    const canvas = new OffscreenCanvas(width, height);
+    const context = canvas.getContext('2d')!;
+    patches.forEach(([r, g, b], k) => {
+      context.fillStyle = `rgb(${r}, ${g}, ${b})`;
+      context.fillRect((k % 2) * (width / 2), Math.floor(k / 2) * (height / 2), width / 2, height / 2);
+    });
+    const blob = await canvas.convertToBlob({ type: 'image/png' });
+    return Array.from(new Uint8Array(await blob.arrayBuffer()));
+  }, { ...PLATE, patches: PATCHES });
+  return Buffer.from(bytes);
+}
+
+async function openBackground(name: string, buffer: Buffer, mimeType = 'image/png'): Promise<void> {
+  const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.getByRole('button', { name: 'Open background', exact: true }).click()]);
+  await chooser.setFiles({ name, mimeType, buffer });
+}
+
+/** The plate's frame in page coordinates: fitted whole and centred in the viewport (plateFrame.ts). */
+async function plateFrameOnPage() {
+  const box = (await page.getByLabel('Viewport').boundingBox())!;
+  const scale = Math.min(box.width / PLATE.width, box.height / PLATE.height);
+  const w = PLATE.width * scale, h = PLATE.height * scale;
+  const x = box.x + (box.width - w) / 2, y = box.y + (box.height - h) / 2;
+  return { x, y, w, h, at: (fx: number, fy: number): [number, number] => [x + fx * w, y + fy * h], viewport: box };
+}
+
+/** A point inside patch k, near the plate's edge: away from the model in the middle and the corner sphere at the bottom right. */
+const patchPoint = (k: number): [number, number] => [[0.06, 0.94, 0.06, 0.7][k], k < 2 ? 0.05 : 0.97];
+
+describe('into the photograph', () => {
+  test('Open background shows the plate whole behind the model, its pixels as they are; Remove and Undo', async () => {
+    // No gloss: the model's pixels are its diffuse shading alone, what the diffuse brush paints.
+    await pickColor(page, 'Specular color', '#000000');
+    await openBackground('patches.png', await platePng());
+    await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.includes('patches.png'));
+    await frames(page);
+    const frame = await plateFrameOnPage();
+    const shown = await pixelsAt(page, PATCHES.map((_, k) => frame.at(...patchPoint(k))));
+    shown.forEach((p, k) => expect(channelDistance(p, PATCHES[k]), `patch ${k}: ${p} for ${PATCHES[k]}`).toBeLessThanOrEqual(1));
+    // Beside the frame, or above it, where the viewport's aspect is not 8:5: the viewport's own background.
+    const pillarbox = frame.x - frame.viewport.x > 20;
+    expect(pillarbox || frame.y - frame.viewport.y > 20).toBe(true);
+    const [bar] = await pixelsAt(page, [pillarbox ? [frame.viewport.x + 6, frame.y + frame.h / 2] : [frame.x + 40, frame.viewport.y + 6]]);
+    expect(channelDistance(bar, BACKGROUND), `bar ${bar}`).toBeLessThanOrEqual(1);
+    expect(await page.locator('#background-readout').textContent()).toBe('patches.png: 800 × 500, 8-bit sRGB');
+    expect(await page.getByRole('button', { name: 'Remove background' }).isEnabled()).toBe(true);
+    await screenshot(page, '70-background');
+
+    await page.getByRole('button', { name: 'Remove background' }).click();
+    await frames(page);
+    const [gone] = await pixelsAt(page, [frame.at(...patchPoint(0))]);
+    expect(channelDistance(gone, BACKGROUND)).toBeLessThanOrEqual(1);
+    await page.getByRole('button', { name: 'Undo', exact: true }).click();
+    await frames(page);
+    const [back] = await pixelsAt(page, [frame.at(...patchPoint(0))]);
+    expect(channelDistance(back, PATCHES[0])).toBeLessThanOrEqual(1);
+    expect(errors).toEqual([]);
+  });
+
+  test('Pick color from each patch, paint the model with it: the painted place shows the plate\'s colour within 3/255', async () => {
+    const frame = await plateFrameOnPage();
+    // The bunny is framed in the middle of the view (first light's centre pixel is on it).
+    const centre: [number, number] = [frame.viewport.x + frame.viewport.width / 2, frame.viewport.y + frame.viewport.height / 2];
+    for (let k = 0; k < PATCHES.length; k++) {
+      await page.getByRole('button', { name: 'Pick color', exact: true }).click();
+      await page.mouse.click(...frame.at(...patchPoint(k)));
+      expect(await statusText(page)).toMatch(/^Picked #[0-9a-f]{6}.* from the photograph/);
+      const solves = await solveCount(page);
+      await drag(page, line([centre[0] - 12, centre[1]], [centre[0] + 12, centre[1]], 6));
+      await waitForSolves(page, solves + 1);
+      const [painted] = await pixelsAt(page, [centre]);
+      console.log(`patch ${k} ${PATCHES[k]}: brush ${await page.getByLabel('Brush color').inputValue()} × ${await page.getByLabel('Brush intensity').inputValue()}, painted pixel ${painted}`);
+      expect(channelDistance(painted, PATCHES[k]), `patch ${k}: painted ${painted} for ${PATCHES[k]}`).toBeLessThanOrEqual(3);
+      if (k === 0) await screenshot(page, '71-picked-and-painted');
+      await page.getByRole('button', { name: 'Undo', exact: true }).click();
+    }
+    // I arms the picker too, Esc puts it down; Ctrl+click with a brush picks at once.
+    await page.getByLabel('Viewport').focus();
+    await page.keyboard.press('i');
+    expect(await page.getByRole('button', { name: 'Pick color' }).getAttribute('aria-pressed')).toBe('true');
+    await page.keyboard.press('Escape');
+    expect(await page.getByRole('button', { name: 'Pick color' }).getAttribute('aria-pressed')).toBe('false');
+    await page.getByRole('button', { name: 'Diffuse brush', exact: true }).click();
+    const solves = await solveCount(page);
+    await page.keyboard.down('Control');
+    await page.mouse.click(...frame.at(...patchPoint(1)));
+    await page.keyboard.up('Control');
+    expect(await page.getByLabel('Brush color').inputValue()).toBe('#3c5aa0');
+    expect(await solveCount(page)).toBe(solves); // a pick, not a stroke
+    expect(errors).toEqual([]);
+  });
+
+  test('Field of view: typed degrees turn the camera\'s lens; a bad value says why and is put back', async () => {
+    // (on the plain viewport, where the model's outline is what is not the background)
+    await page.getByRole('button', { name: 'Remove background' }).click();
+    await frames(page);
+    const grid = async () => modelBox(await viewportGrid(page), await cornerSquare(page));
+    const wide = await grid();
+    const field = page.getByLabel('Field of view');
+    await field.fill('20');
+    await field.press('Enter');
+    await frames(page);
+    const narrow = await grid();
+    // A narrower lens makes the model larger in the frame, about tan(35°/2) / tan(20°/2) ≈ 1.79 times.
+    expect(narrow.h / wide.h).toBeGreaterThan(1.5);
+    await field.fill('0');
+    await field.press('Enter');
+    expect(await statusText(page)).toBe('Field of view takes degrees from 1 to 150: it is back to 20°.');
+    expect(await field.inputValue()).toBe('20');
+    await field.fill('35');
+    await field.press('Enter');
+    await page.getByRole('button', { name: 'Undo', exact: true }).click();
+    await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.includes('patches.png'));
+    expect(errors).toEqual([]);
+  });
+
+  test('a file that is not an image, or a cut EXR, is refused by name and the photograph stays', async () => {
+    const frame = await plateFrameOnPage();
+    await openBackground('notes.png', Buffer.from('these are not pixels'));
+    await page.waitForFunction(() => /Could not open the background/.test(document.querySelector('[role=status]')?.textContent ?? ''));
+    expect(await statusText(page)).toBe('Could not open the background: notes.png: not an image this browser can read (PNG, JPEG, WebP, Radiance HDR or OpenEXR). The background and the design are unchanged.');
+    await openBackground('cut.exr', Buffer.from([0x76, 0x2f, 0x31, 0x01, 2, 0, 0, 0, 0x63]), 'image/x-exr');
+    await page.waitForFunction(() => /cut\.exr/.test(document.querySelector('[role=status]')?.textContent ?? ''));
+    expect(await statusText(page)).toMatch(/^Could not open the background: cut\.exr: not a readable OpenEXR file \(the header ends early\)/);
+    await frames(page);
+    const [still] = await pixelsAt(page, [frame.at(...patchPoint(0))]);
+    expect(channelDistance(still, PATCHES[0])).toBeLessThanOrEqual(1);
+    expect(errors).toEqual([]);
+  });
+});
