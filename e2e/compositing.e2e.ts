@@ -2,11 +2,12 @@
 // same display transform as the model; colours picked from it become the brush, and painting with
 // one makes the model show the plate's colour; the field of view matches the camera to the
 // photograph; bad images are refused with the design kept.
+import { readFileSync } from 'node:fs';
 import { describe, expect, test } from 'vitest';
 import type { Page } from 'playwright-core';
 import {
   BACKGROUND, channelDistance, cornerSquare, drag, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
-  waitForSolves, frames, type RGB, withApp,
+  waitForSolves, waitForComputedTransfer, frames, type RGB, withApp,
 } from './harness.ts';
 
 let page: Page;
@@ -135,8 +136,38 @@ describe('into the photograph', () => {
     expect(errors).toEqual([]);
   });
 
+  test('a reload brings the photograph back, with its exposure, and Save session names it with the matched camera', async () => {
+    const exposure = page.getByLabel('Background exposure');
+    await exposure.evaluate((el) => {
+      (el as HTMLInputElement).value = '-1';
+      el.dispatchEvent(new Event('input', { bubbles: true }));
+      el.dispatchEvent(new Event('change', { bubbles: true }));
+    });
+    await page.waitForFunction(() => document.querySelector('#background-exposure-value')?.textContent === '−1.0 EV');
+    await frames(page);
+    const frame = await plateFrameOnPage();
+    const [darker] = await pixelsAt(page, [frame.at(...patchPoint(2))]);
+    // 128 halved in linear light: sRGB 128 → 0.2158 → 0.1079 → 92.
+    expect(channelDistance(darker, [92, 92, 92]), `at −1 EV ${darker}`).toBeLessThanOrEqual(1);
+    await page.waitForTimeout(1200); // (the autosave's debounce)
+    await page.reload();
+    await waitForComputedTransfer(page);
+    await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.startsWith('patches.png'));
+    await frames(page);
+    const [again] = await pixelsAt(page, [frame.at(...patchPoint(2))]);
+    expect(channelDistance(again, [92, 92, 92]), `after the reload ${again}`).toBeLessThanOrEqual(1);
+    expect(await exposure.inputValue()).toBe('-1');
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Save session' }).click()]);
+    const saved = JSON.parse(readFileSync((await download.path())!, 'utf8'));
+    expect(saved.background).toEqual({ image: 'patches.png', exposure: -1 });
+    expect(saved.camera.fov).toBe(35);
+    expect(saved.camera.position).toHaveLength(3);
+    expect(errors).toEqual([]);
+  });
+
   test('a file that is not an image, or a cut EXR, is refused by name and the photograph stays', async () => {
     const frame = await plateFrameOnPage();
+    const [before] = await pixelsAt(page, [frame.at(...patchPoint(0))]);
     await openBackground('notes.png', Buffer.from('these are not pixels'));
     await page.waitForFunction(() => /Could not open the background/.test(document.querySelector('[role=status]')?.textContent ?? ''));
     expect(await statusText(page)).toBe('Could not open the background: notes.png: not an image this browser can read (PNG, JPEG, WebP, Radiance HDR or OpenEXR). The background and the design are unchanged.');
@@ -145,7 +176,8 @@ describe('into the photograph', () => {
     expect(await statusText(page)).toMatch(/^Could not open the background: cut\.exr: not a readable OpenEXR file \(the header ends early\)/);
     await frames(page);
     const [still] = await pixelsAt(page, [frame.at(...patchPoint(0))]);
-    expect(channelDistance(still, PATCHES[0])).toBeLessThanOrEqual(1);
+    expect(still).toEqual(before);
+    expect(await page.locator('#background-readout').textContent()).toBe('patches.png: 800 × 500, 8-bit sRGB');
     expect(errors).toEqual([]);
   });
 });

@@ -23,7 +23,7 @@ const EXPOSURE = -2; // display gain 1/4, so diffuse + highlight stays below whi
 const PAINTED = 2; // white at Brush intensity 0.5 under −2 EV
 
 async function setExposure(value: number): Promise<void> {
-  await page.getByLabel('Exposure').evaluate((el, value) => {
+  await page.getByLabel('Exposure', { exact: true }).evaluate((el, value) => {
     (el as HTMLInputElement).value = String(value);
     el.dispatchEvent(new Event('input', { bubbles: true }));
   }, value);

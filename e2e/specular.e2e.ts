@@ -50,7 +50,7 @@ function expectedAfter(before: RGB, radiance: number): RGB {
 }
 
 async function setExposure(value: number): Promise<void> {
-  await page.getByLabel('Exposure').evaluate((el, value) => {
+  await page.getByLabel('Exposure', { exact: true }).evaluate((el, value) => {
     (el as HTMLInputElement).value = String(value);
     el.dispatchEvent(new Event('input', { bubbles: true }));
   }, value);

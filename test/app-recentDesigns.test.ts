@@ -50,6 +50,13 @@ describe('recent designs', () => {
     expect(unreferencedModels(['model:1', 'model:2', 'current', 'model:3'], designs)).toEqual(['model:2', 'current']);
   });
 
+  test('a design\'s background photograph is kept as its model is, and read back with the record', () => {
+    const designs = [design('a', 1, { model: 'model:1', plate: 'plate:1' }), design('b', 2, { plate: 'plate:2' })];
+    expect(unreferencedModels(['model:1', 'plate:1', 'plate:2', 'plate:3'], designs)).toEqual(['plate:3']);
+    expect(parseDesignInfo('a', JSON.stringify(designs[0]))).toEqual(designs[0]);
+    expect(parseDesignInfo('a', JSON.stringify({ ...designs[0], plate: 7 }))).toBeNull();
+  });
+
   test('a stored record reads back as written; a malformed one is not a record', () => {
     const info = design('abc', 1_700_000_000_000, { writer: 'f00', strokes: 3, mesh: 'models/torus.obj', model: 'model:9' });
     expect(parseDesignInfo('abc', JSON.stringify(info))).toEqual(info);

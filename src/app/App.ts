@@ -163,7 +163,7 @@ export class App {
       editFaceSize: (faceSize) => void commit({ kind: 'specularFaceSize', faceSize }),
     });
     this.lifecycle = new TabLifecycle({
-      status, files: this.files, statusMessage: ui.statusMessage, viewportWrap: ui.viewportWrap, defaultSamples: samplesFromUrl(),
+      status, files: this.files, statusMessage: ui.statusMessage, viewportWrap: ui.viewportWrap, defaultSamples: samplesFromUrl(), maxTextureSize: viewport.maxTextureSize,
       busy: () => this.busy,
       open: (opened, { restorePose, steps }) => this.open(opened, restorePose, steps),
     });

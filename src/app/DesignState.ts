@@ -23,6 +23,8 @@ export interface LoadedPlate {
   image: RGBImage;
   /** An HDR or EXR plate (linear radiance), not an 8-bit photograph. */
   hdr: boolean;
+  /** The file it was read from (for autosave). */
+  file?: { name: string; bytes: Uint8Array };
 }
 
 export interface DesignState {

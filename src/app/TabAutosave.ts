@@ -10,11 +10,11 @@
 
 import { serializeSession } from '../core/formats/sessionFile.ts';
 import { Emitter } from './Emitter.ts';
-import type { DesignState, LoadedModel } from './DesignState.ts';
+import type { DesignState, LoadedModel, LoadedPlate } from './DesignState.ts';
 import type { TabPresence } from './TabPresence.ts';
 import {
   deleteModel, keepUnreadable, listDesigns, modelKeys, randomId, readDesignInfo, readDesignText, readLegacySession,
-  removeDesign, saveModel, writeDesign, writeTabDesignId, LEGACY_MODEL_KEY,
+  removeDesign, saveModel, writeDesign, writeTabDesignId, LEGACY_MODEL_KEY, type StoredModel,
 } from './autosave.ts';
 import { designsToPrune, restorable, unreferencedModels, type DesignInfo } from './recentDesigns.ts';
 
@@ -25,6 +25,8 @@ export interface DesignSlot {
   info: DesignInfo | null;
   /** The IndexedDB key of the model `text` is painted on (for a copy: the original's). */
   model?: string;
+  /** The IndexedDB key of its background photograph. */
+  plate?: string;
 }
 
 export type AutosaveChannel = 'design' | 'model';
@@ -61,7 +63,8 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
   /** The text and model the slot holds (or that need no slot yet). */
   private lastText: string | null = null;
   private lastModel: LoadedModel | null = null;
-  private readonly keys = new WeakMap<LoadedModel, string>();
+  private lastPlate: LoadedPlate | null = null;
+  private readonly keys = new WeakMap<LoadedModel | LoadedPlate, string>();
   private readonly broken: Record<AutosaveChannel, boolean> = { design: false, model: false };
 
   constructor(
@@ -87,20 +90,26 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
    * The state the tab opens on. `saved`: it is what the slot holds, or a fresh design not worth a
    * slot until it is changed; otherwise the first save writes it. `model`: its model's key.
    */
-  begin(state: DesignState, options: { saved: boolean; model?: string }): void {
+  begin(state: DesignState, options: { saved: boolean; model?: string; plate?: string }): void {
     if (options.model && state.model.files) this.keys.set(state.model, options.model);
+    if (options.plate && state.plate?.file) this.keys.set(state.plate, options.plate);
     this.lastText = options.saved ? serializeSession(state.session) : null;
     this.lastModel = options.saved ? state.model : null;
+    this.lastPlate = options.saved ? (state.plate ?? null) : null;
   }
 
   /** Autosaves `state` when it differs from what is saved (and retries what failed). */
   save(state: DesignState): void {
     const text = serializeSession(state.session);
     const modelChanged = state.model !== this.lastModel;
+    const plateChanged = (state.plate ?? null) !== this.lastPlate;
     const model = this.modelKey(state.model);
-    if (text !== this.lastText || modelChanged || this.broken.design) this.writeSlot(state, text, model);
+    const plate = state.plate ? this.modelKey(state.plate) : undefined;
+    if (text !== this.lastText || modelChanged || plateChanged || this.broken.design) this.writeSlot(state, text, model, plate);
     if (model && (modelChanged || this.broken.model)) this.storeModel(state.model, model);
+    if (plate && state.plate && (plateChanged || this.broken.model)) this.storeFiles(state.plate.ref, [state.plate.file!], plate);
     this.lastModel = state.model;
+    this.lastPlate = state.plate ?? null;
   }
 
   /** The designs this tab can offer to restore: not its own, not open in another tab. */
@@ -118,7 +127,7 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
       return null;
     }
     const info = readDesignInfo(id);
-    return { id, text, info, model: info?.model };
+    return { id, text, info, model: info?.model, plate: info?.plate };
   }
 
   /** Gives a claimed slot back (its design could not be restored). */
@@ -132,7 +141,7 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
     this.slotId = slot.id;
     this.expected = slot.info;
     writeTabDesignId(slot.id);
-    this.begin(state, { saved: true, model: slot.model });
+    this.begin(state, { saved: true, model: slot.model, plate: slot.plate });
     this.presence.release(previous);
   }
 
@@ -172,17 +181,18 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
     }).catch(() => undefined); // no IndexedDB: nothing to prune
   }
 
-  private modelKey(model: LoadedModel): string | undefined {
-    if (!model.files) return undefined;
+  /** The IndexedDB key of a model's (or a photograph's) files, made once for each opened one; none for a built-in. */
+  private modelKey(model: LoadedModel | LoadedPlate): string | undefined {
+    if ('mesh' in model ? !model.files : !model.file) return undefined;
     let key = this.keys.get(model);
     if (!key) {
-      key = `model:${randomId()}`;
+      key = `${'mesh' in model ? 'model' : 'plate'}:${randomId()}`;
       this.keys.set(model, key);
     }
     return key;
   }
 
-  private writeSlot(state: DesignState, text: string, model: string | undefined): void {
+  private writeSlot(state: DesignState, text: string, model: string | undefined, plate: string | undefined): void {
     const found = readDesignInfo(this.slotId);
     const ours = found && this.expected && found.writer === this.expected.writer && found.savedAt === this.expected.savedAt;
     if (found && !ours) this.fork();
@@ -193,6 +203,7 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
       strokes: state.session.strokes.length,
       mesh: state.session.mesh,
       ...(model ? { model } : {}),
+      ...(plate ? { plate } : {}),
     };
     try {
       writeDesign(info, text);
@@ -217,11 +228,14 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
   }
 
   private storeModel(model: LoadedModel, key: string): void {
-    const files = model.files;
-    if (!files) return;
-    void this.presence.exclusive('models', () => saveModel(key, { name: model.ref, files })).then(
-      () => this.health('model', true, `${model.ref} is kept in this browser again: a reload will reopen it.`),
-      (error: unknown) => this.health('model', false, `Could not keep a copy of ${model.ref} in this browser (${reasonOf(error)}): painting goes on, but after a reload you will be asked to open it again.`),
+    if (model.files) this.storeFiles(model.ref, model.files, key);
+  }
+
+  /** A model's (or a photograph's) files into IndexedDB under `key`; failing, said once. */
+  private storeFiles(name: string, files: StoredModel['files'], key: string): void {
+    void this.presence.exclusive('models', () => saveModel(key, { name, files })).then(
+      () => this.health('model', true, `${name} is kept in this browser again: a reload will reopen it.`),
+      (error: unknown) => this.health('model', false, `Could not keep a copy of ${name} in this browser (${reasonOf(error)}): painting goes on, but after a reload you will be asked to open it again.`),
     );
   }
 

@@ -68,7 +68,10 @@ export function restoredSteps(record: StoredHistory, present: DesignState, prese
     const states: DesignState[] = [];
     for (const text of texts) {
       try {
-        states.push(sessionOn(parseSession(text, 'autosaved history'), present.model, 'autosaved history'));
+        const state = sessionOn(parseSession(text, 'autosaved history'), present.model, 'autosaved history');
+        // (the photograph the design has now, where a step shows the same one)
+        if (present.plate && state.session.background?.image === present.plate.ref) state.plate = present.plate;
+        states.push(state);
       } catch {
         break;
       }

@@ -69,12 +69,14 @@ async function browserImage(file: Blob, name: string): Promise<RGBImage> {
 export async function decodePlateFile(file: File, maxSize: number): Promise<DecodedPlate> {
   const lower = file.name.toLowerCase();
   const hdr = lower.endsWith('.hdr') || lower.endsWith('.exr');
+  const bytes = new Uint8Array(await file.arrayBuffer());
   let image: RGBImage;
-  if (lower.endsWith('.hdr')) image = decodeRGBE(new Uint8Array(await file.arrayBuffer()), file.name);
-  else if (lower.endsWith('.exr')) image = exrImage(await file.arrayBuffer(), file.name);
+  if (lower.endsWith('.hdr')) image = decodeRGBE(bytes, file.name);
+  else if (lower.endsWith('.exr')) image = exrImage(bytes.buffer, file.name);
   else image = await browserImage(file, file.name);
   if (image.width === 0 || image.height === 0) throw new ImageError(file.name, `has no pixels (${image.width} × ${image.height})`);
+  const kept = { name: file.name, bytes };
   const factor = Math.ceil(Math.max(image.width, image.height) / maxSize);
-  if (factor <= 1) return { plate: { ref: file.name, image, hdr } };
-  return { plate: { ref: file.name, image: downscale(image, factor), hdr }, shrunkFrom: { width: image.width, height: image.height } };
+  if (factor <= 1) return { plate: { ref: file.name, image, hdr, file: kept } };
+  return { plate: { ref: file.name, image: downscale(image, factor), hdr, file: kept }, shrunkFrom: { width: image.width, height: image.height } };
 }

@@ -13,6 +13,8 @@ export interface DesignInfo {
   mesh: string;
   /** Its model's key in IndexedDB, when the model came from a file. */
   model?: string;
+  /** Its background photograph's key in IndexedDB (the same store as the models'). */
+  plate?: string;
 }
 
 /** How many designs are kept; older ones are pruned unless their tab is open. */
@@ -29,10 +31,11 @@ export function parseDesignInfo(id: string, text: string): DesignInfo | null {
     return null;
   }
   if (!value || typeof value !== 'object') return null;
-  const { savedAt, writer, strokes, mesh, model } = value;
+  const { savedAt, writer, strokes, mesh, model, plate } = value;
   if (typeof savedAt !== 'number' || !Number.isFinite(savedAt) || typeof writer !== 'string' || !isCount(strokes) || typeof mesh !== 'string') return null;
   if (model !== undefined && typeof model !== 'string') return null;
-  return { id, savedAt, writer, strokes, mesh, ...(model === undefined ? {} : { model }) };
+  if (plate !== undefined && typeof plate !== 'string') return null;
+  return { id, savedAt, writer, strokes, mesh, ...(model === undefined ? {} : { model }), ...(plate === undefined ? {} : { plate }) };
 }
 
 /** Most recently saved first (ties: by id, so every tab sees the same order). */
@@ -56,9 +59,9 @@ export function designsToPrune(designs: readonly DesignInfo[], open: ReadonlySet
   return prune;
 }
 
-/** The model keys no kept design refers to. */
+/** The model (and photograph) keys no kept design refers to. */
 export function unreferencedModels(keys: readonly string[], designs: readonly DesignInfo[]): string[] {
-  const used = new Set(designs.map((d) => d.model).filter((m) => m !== undefined));
+  const used = new Set(designs.flatMap((d) => [d.model, d.plate]).filter((m) => m !== undefined));
   return keys.filter((k) => !used.has(k));
 }
 

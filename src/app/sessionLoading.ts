@@ -9,6 +9,7 @@ import type { DesignState, LoadedModel } from './DesignState.ts';
 import { loadModel } from './autosave.ts';
 import { baseName, modelFromStored, modelFromUrl } from './files.ts';
 import { sameOriginUrl } from './sameOriginUrl.ts';
+import { decodePlateFile } from './plateFiles.ts';
 
 export const BUILTIN_PREFIX = 'builtin:';
 export const DEFAULT_MODEL_REF = 'builtin:bunny';
@@ -68,8 +69,29 @@ export type Restored =
   | { kind: 'pending'; pending: PendingSession; message: string }
   | { kind: 'corrupt'; message: string };
 
-/** An autosaved design's text, with its model from IndexedDB (under `modelKey`) when it is not a built-in. */
-export async function restoreAutosave(text: string, modelKey: string | undefined): Promise<Restored> {
+/**
+ * The background photograph kept under `plateKey`, when it is the one `state` names; otherwise
+ * `state` as it is (the design says which photograph to open again).
+ */
+async function withStoredPlate(state: DesignState, plateKey: string | undefined, maxTextureSize: number): Promise<DesignState> {
+  const named = state.session.background?.image;
+  if (!named || plateKey === undefined) return state;
+  const stored = await loadModel(plateKey);
+  const file = stored?.files[0];
+  if (!file || baseName(file.name).toLowerCase() !== baseName(named).toLowerCase()) return state;
+  try {
+    const { plate } = await decodePlateFile(new File([file.bytes.slice()], file.name), maxTextureSize);
+    return { ...state, plate: { ...plate, ref: named } };
+  } catch {
+    return state;
+  }
+}
+
+/**
+ * An autosaved design's text, with its model from IndexedDB (under `modelKey`) when it is not a
+ * built-in, and its background photograph (under `plateKey`, shrunk to `maxTextureSize`).
+ */
+export async function restoreAutosave(text: string, modelKey: string | undefined, plateKey?: string, maxTextureSize = Infinity): Promise<Restored> {
   const fileName = 'autosave';
   let session: Session;
   try {
@@ -78,11 +100,11 @@ export async function restoreAutosave(text: string, modelKey: string | undefined
     return { kind: 'corrupt', message: `The autosaved design could not be read (${(error as Error).message}); starting a new one.` };
   }
   try {
-    if (session.mesh.startsWith(BUILTIN_PREFIX)) return { kind: 'state', state: sessionOn(session, builtinModel(session.mesh), fileName) };
+    if (session.mesh.startsWith(BUILTIN_PREFIX)) return { kind: 'state', state: await withStoredPlate(sessionOn(session, builtinModel(session.mesh), fileName), plateKey, maxTextureSize) };
     const stored = modelKey === undefined ? null : await loadModel(modelKey);
     if (stored && baseName(stored.name).toLowerCase() === baseName(session.mesh).toLowerCase()) {
       const model = await modelFromStored(stored);
-      return { kind: 'state', state: sessionOn(session, model, fileName) };
+      return { kind: 'state', state: await withStoredPlate(sessionOn(session, model, fileName), plateKey, maxTextureSize) };
     }
     return { kind: 'pending', pending: { session, fileName }, message: `Your last design was painted on "${baseName(session.mesh)}", which this browser no longer has: open that model to continue it.` };
   } catch (error) {

@@ -43,9 +43,9 @@ export async function openTabDesign(presence: TabPresence, options: { fresh: boo
   const ownText = own === null ? null : readDesignText(own);
   if (own !== null && ownText !== null) {
     const info = readDesignInfo(own);
-    if (await presence.claim(own, RELOAD_WAIT_MS)) return { kind: 'reload', slot: { id: own, text: ownText, info, model: info?.model } };
+    if (await presence.claim(own, RELOAD_WAIT_MS)) return { kind: 'reload', slot: { id: own, text: ownText, info, model: info?.model, plate: info?.plate } };
     const slot = await newSlot(presence);
-    return { kind: 'copy', from: own, slot: { ...slot, text: ownText, model: info?.model } };
+    return { kind: 'copy', from: own, slot: { ...slot, text: ownText, model: info?.model, plate: info?.plate } };
   }
   const live = (await presence.liveIds()) ?? new Set<string>();
   const designs = listDesigns();
