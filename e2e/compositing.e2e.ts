@@ -3,6 +3,7 @@
 // one makes the model show the plate's colour; the field of view matches the camera to the
 // photograph; bad images are refused with the design kept.
 import { readFileSync } from 'node:fs';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
 import { describe, expect, test } from 'vitest';
 import type { Page } from 'playwright-core';
 import {
@@ -178,6 +179,27 @@ describe('into the photograph', () => {
     const [still] = await pixelsAt(page, [frame.at(...patchPoint(0))]);
     expect(still).toEqual(before);
     expect(await page.locator('#background-readout').textContent()).toBe('patches.png: 800 × 500, 8-bit sRGB');
+    expect(errors).toEqual([]);
+  });
+  test('a real photograph: the bunny on the coffee table, its colour picked from the table top', async () => {
+    await openBackground('coffee.png', readFileSync(fixturePath('plates/coffee.png')));
+    await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.startsWith('coffee.png: 600 × 400'));
+    const frame = await plateFrameOnPage();
+    await page.getByRole('button', { name: 'Pick color', exact: true }).click();
+    await page.mouse.click(...frame.at(0.15, 0.85)); // the table top, lower left
+    expect(await statusText(page)).toMatch(/^Picked #[0-9a-f]{6}.* from the photograph/);
+    const [table] = await pixelsAt(page, [frame.at(0.15, 0.85)]);
+    const centre: [number, number] = [frame.viewport.x + frame.viewport.width / 2, frame.viewport.y + frame.viewport.height / 2];
+    const solves = await solveCount(page);
+    await drag(page, line([centre[0] - 12, centre[1]], [centre[0] + 12, centre[1]], 6));
+    await waitForSolves(page, solves + 1);
+    const [painted] = await pixelsAt(page, [centre]);
+    await screenshot(page, '72-coffee-table');
+    const hex = await page.getByLabel('Brush color').inputValue();
+    const picked: RGB = [1, 3, 5].map((k) => parseInt(hex.slice(k, k + 2), 16)) as RGB;
+    expect(channelDistance(painted, picked), `painted ${painted}, picked ${hex}`).toBeLessThanOrEqual(3);
+    // (the picked disc's mean against the one pixel under the click: a few levels of the wood's grain)
+    expect(channelDistance(picked, table), `picked ${hex}, table ${table}`).toBeLessThanOrEqual(16);
     expect(errors).toEqual([]);
   });
 });
