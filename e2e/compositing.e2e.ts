@@ -2,12 +2,14 @@
 // same display transform as the model; colours picked from it become the brush, and painting with
 // one makes the model show the plate's colour; the field of view matches the camera to the
 // photograph; bad images are refused with the design kept.
-import { readFileSync } from 'node:fs';
+import { copyFileSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 import { describe, expect, test } from 'vitest';
-import type { Page } from 'playwright-core';
+import type { Download, Page } from 'playwright-core';
+import { readPixelsWithOiio } from '../test/environmentRenderer.ts';
 import {
-  BACKGROUND, channelDistance, cornerSquare, drag, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
+  BACKGROUND, SCREENSHOTS, channelDistance, cornerSquare, drag, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
   waitForSolves, waitForComputedTransfer, frames, type RGB, withApp,
 } from './harness.ts';
 
@@ -200,6 +202,39 @@ describe('into the photograph', () => {
     expect(channelDistance(painted, picked), `painted ${painted}, picked ${hex}`).toBeLessThanOrEqual(3);
     // (the picked disc's mean against the one pixel under the click: a few levels of the wood's grain)
     expect(channelDistance(picked, table), `picked ${hex}, table ${table}`).toBeLessThanOrEqual(16);
+    expect(errors).toEqual([]);
+  });
+
+  test('Export image writes the composite at the photograph\'s resolution and the model alone over transparency (read by OpenImageIO)', async () => {
+    const [first, second] = await new Promise<Download[]>((resolve) => {
+      const got: Download[] = [];
+      page.on('download', function take(d) {
+        got.push(d);
+        if (got.length === 2) { page.off('download', take); resolve(got); }
+      });
+      void page.getByRole('button', { name: 'Export image' }).click();
+    });
+    const files = new Map([[first.suggestedFilename(), (await first.path())!], [second.suggestedFilename(), (await second.path())!]]);
+    expect([...files.keys()].sort()).toEqual(['composite.png', 'model.png']);
+    copyFileSync(files.get('composite.png')!, join(SCREENSHOTS, '73-composite.png')); // to look at
+    const composite = readPixelsWithOiio(files.get('composite.png')!, { unassociatedAlpha: true });
+    const model = readPixelsWithOiio(files.get('model.png')!, { unassociatedAlpha: true });
+    const plate = readPixelsWithOiio(fixturePath('plates/coffee.png'));
+    expect([composite.width, composite.height, model.width, model.height]).toEqual([600, 400, 600, 400]);
+    const at = (image: typeof plate, x: number, y: number) => Array.from(image.values.subarray(image.channels * (y * image.width + x), image.channels * (y * image.width + x) + image.channels));
+    // Off the model (the table, lower left): the photograph's own pixel, and nothing of the model.
+    const table = at(composite, 60, 360), file = at(plate, 60, 360);
+    // (OpenImageIO's dump of an 8-bit PNG: code values 0–255)
+    for (let c = 0; c < 3; c++) expect(Math.abs(table[c] - file[c]), `table ${table} vs file ${file}`).toBeLessThanOrEqual(1);
+    expect(at(model, 60, 360)[3]).toBe(0);
+    // On the model (the middle of the picture, where the stroke was painted): the model, opaque, the same in both files.
+    const [mr, mg, mb, ma] = at(model, 300, 200), middle = at(composite, 300, 200);
+    expect(ma).toBe(255);
+    for (const [c, v] of [mr, mg, mb].entries()) expect(Math.abs(middle[c] - v)).toBeLessThanOrEqual(1);
+    const picked = await page.getByLabel('Brush color').inputValue();
+    const hex = [1, 3, 5].map((k) => parseInt(picked.slice(k, k + 2), 16));
+    for (let c = 0; c < 3; c++) expect(Math.abs(middle[c] - hex[c]), `composite middle ${middle} vs brush ${picked}`).toBeLessThanOrEqual(4);
+    expect(await statusText(page)).toBe('Exported composite.png (the model in the photograph) and model.png (the model alone, transparent elsewhere), 600×400.');
     expect(errors).toEqual([]);
   });
 });

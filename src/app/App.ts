@@ -134,9 +134,10 @@ export class App {
         return pathTracerMaterial(material.albedo, specularMaterialOf(material));
       },
     });
-    this.exports = new ExportActions({ status, engine, pathTraced: this.pathTraced, controls: ui, state, exposure: () => this.prefs.exposure });
+    this.exports = new ExportActions({ status, engine, pathTraced: this.pathTraced, viewport, controls: ui, state, exposure: () => this.prefs.exposure });
     this.pathTracedControls = new PathTracedControls(ui, this.pathTraced, {
       exportImage: () => void this.exports.exportImage(),
+      composite: () => this.editor.state?.plate !== undefined,
       failed: (message) => status.error(`Path-traced preview: cannot run in this browser (${message}); the real-time view stays.`),
     });
     this.panel = new Panel(ui, this.prefs, {
@@ -180,6 +181,7 @@ export class App {
       this.specularPanel.showSession(shown.session);
       this.panel.showModel(shown.model);
       this.backdrop.show(shown);
+      this.pathTracedControls.show();
       this.selection.follow(shown);
     });
     editor.on('previewed', (previewed) => this.strokeList.show(previewed.session.strokes));

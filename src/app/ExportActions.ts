@@ -12,7 +12,8 @@ import { environmentFiles, type OutputFile } from './environmentExport.ts';
 import { EXPORT_WIDTH, download } from './files.ts';
 import { modelName } from './sessionLoading.ts';
 import type { PathTracedMode } from './PathTracedMode.ts';
-import { renderFiles } from './renderExport.ts';
+import { compositeFiles, renderFiles } from './renderExport.ts';
+import type { Viewport } from '../render/Viewport.ts';
 import type { StatusBar } from './ui/StatusBar.ts';
 import { plural } from './words.ts';
 
@@ -20,6 +21,7 @@ export interface ExportActionsHost {
   readonly status: StatusBar;
   readonly engine: DesignEngine;
   readonly pathTraced: PathTracedMode;
+  readonly viewport: Viewport;
   readonly controls: { exportLayout: HTMLSelectElement; exportFormat: HTMLSelectElement; exportPackaging: HTMLSelectElement };
   state(): DesignState | null;
   exposure(): number;
@@ -68,11 +70,18 @@ export class ExportActions {
     return environmentImages(parts, 'latlong', { width: EXPORT_WIDTH }, 'environment')[0].image;
   }
 
-  /** The path-traced preview as render.png (as shown) and render.exr (linear). */
+  /**
+   * The path-traced preview as render.png (as shown) and render.exr (linear); with a background
+   * and no preview, the real-time composite at the photograph's resolution.
+   */
   async exportImage(): Promise<void> {
     const { status, pathTraced } = this.host;
     const render = pathTraced.radiance();
     const samples = pathTraced.samples;
+    if ((!render || samples === 0) && this.host.state()?.plate) {
+      await this.exportComposite();
+      return;
+    }
     if (!render || samples === 0) {
       status.show('Export image saves the path-traced preview: turn on Path-traced preview and let the view rest until it has samples.');
       return;
@@ -80,6 +89,18 @@ export class ExportActions {
     try {
       downloadAll(await renderFiles(render, this.host.exposure()));
       status.show(`Exported render.png and render.exr (${render.image.width}×${render.image.height}, ${plural(samples, 'sample')} per pixel).`);
+    } catch (error) {
+      status.error(`Export image failed: ${(error as Error).message}`);
+    }
+  }
+
+  private async exportComposite(): Promise<void> {
+    const { status, viewport } = this.host;
+    const composite = viewport.composite(true), model = viewport.composite(false);
+    if (!composite || !model) return;
+    try {
+      downloadAll(await compositeFiles(composite, model));
+      status.show(`Exported composite.png (the model in the photograph) and model.png (the model alone, transparent elsewhere), ${composite.width}×${composite.height}.`);
     } catch (error) {
       status.error(`Export image failed: ${(error as Error).message}`);
     }

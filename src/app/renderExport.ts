@@ -20,7 +20,7 @@ export function displayBytes(image: RGBImage, alpha: Float32Array, exposure: num
   return bytes;
 }
 
-async function pngOf(width: number, height: number, bytes: Uint8ClampedArray<ArrayBuffer>): Promise<Uint8Array<ArrayBuffer>> {
+export async function pngOf(width: number, height: number, bytes: Uint8ClampedArray<ArrayBuffer>): Promise<Uint8Array<ArrayBuffer>> {
   const canvas = document.createElement('canvas');
   canvas.width = width;
   canvas.height = height;
@@ -30,6 +30,19 @@ async function pngOf(width: number, height: number, bytes: Uint8ClampedArray<Arr
   const blob = await new Promise<Blob | null>((resolve) => canvas.toBlob(resolve, 'image/png'));
   if (!blob) throw new Error('render export: the browser could not encode the PNG');
   return new Uint8Array(await blob.arrayBuffer());
+}
+
+/**
+ * The real-time composite at the plate's resolution (Export image with a background): the
+ * picture with the photograph (composite.png) and the model alone over transparency (model.png),
+ * both display-encoded as the view shows them.
+ */
+export async function compositeFiles(composite: { width: number; height: number; data: Uint8ClampedArray<ArrayBuffer> }, model: { data: Uint8ClampedArray<ArrayBuffer> }): Promise<OutputFile[]> {
+  const { width, height } = composite;
+  return [
+    { name: 'composite.png', bytes: await pngOf(width, height, composite.data), type: 'image/png' },
+    { name: 'model.png', bytes: await pngOf(width, height, model.data), type: 'image/png' },
+  ];
 }
 
 export async function renderFiles(render: { image: RGBImage; alpha: Float32Array }, exposure: number): Promise<OutputFile[]> {

@@ -70,6 +70,10 @@ export class PrtMaterial extends ShaderMaterial {
     this.uniforms.uShowStrokes.value = show;
   }
 
+  get showStrokes(): boolean {
+    return this.uniforms.uShowStrokes.value as boolean;
+  }
+
   override dispose(): void {
     this.texture?.dispose();
     super.dispose();

@@ -8,7 +8,7 @@
 // instead, a tile a frame, frames coming until it has MAX_TRACED_SAMPLES samples.
 
 import {
-  Box3, BufferAttribute, BufferGeometry, Color, LinearSRGBColorSpace, MOUSE, Mesh, PerspectiveCamera, Scene, Sphere, Vector3, WebGLRenderer,
+  Box3, BufferAttribute, BufferGeometry, Color, LinearSRGBColorSpace, MOUSE, Mesh, PerspectiveCamera, Scene, Sphere, UnsignedByteType, Vector3, WebGLRenderTarget, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
@@ -246,6 +246,50 @@ export class Viewport {
     const scale = image.width / frame.width;
     const x = (clientX - rect.left - frame.x) * scale, y = (clientY - rect.top - frame.y) * scale;
     return x >= 0 && y >= 0 && x < image.width && y < image.height ? { x, y, scale } : null;
+  }
+
+  /**
+   * The composite at the plate's resolution, as the view shows it through the plate's frame (no
+   * brush outline, no stroke marks): display-encoded RGBA bytes, row 0 at the top. `withPlate`
+   * false: the model alone, alpha 0 where it is not. Null without a plate.
+   */
+  composite(withPlate: boolean): { width: number; height: number; data: Uint8ClampedArray<ArrayBuffer> } | null {
+    const image = this.plate.image;
+    if (!image) return null;
+    const { width, height } = image;
+    const { renderer } = this;
+    const target = new WebGLRenderTarget(width, height, { type: UnsignedByteType, samples: 4 });
+    const camera = this.camera.clone();
+    camera.aspect = width / height;
+    camera.fov = this.frameFov; // the plate's frame is the whole picture
+    camera.updateProjectionMatrix();
+    const cursorShown = this.cursor.object.visible;
+    this.cursor.object.visible = false;
+    const marks = this.material.showStrokes;
+    this.material.setShowStrokes(false);
+    const clear = renderer.getClearColor(new Color()), clearAlpha = renderer.getClearAlpha();
+    try {
+      renderer.setRenderTarget(target);
+      renderer.setClearColor(clear, withPlate ? 1 : 0);
+      renderer.autoClear = false;
+      renderer.clear();
+      if (withPlate) this.plate.draw(renderer);
+      renderer.clearDepth();
+      renderer.render(this.scene, camera);
+      const bottomUp = new Uint8Array(4 * width * height);
+      renderer.readRenderTargetPixels(target, 0, 0, width, height, bottomUp);
+      const data = new Uint8ClampedArray(4 * width * height);
+      for (let y = 0; y < height; y++) data.set(bottomUp.subarray(4 * width * (height - 1 - y), 4 * width * (height - y)), 4 * width * y);
+      return { width, height, data };
+    } finally {
+      renderer.autoClear = true;
+      renderer.setRenderTarget(null);
+      renderer.setClearColor(clear, clearAlpha);
+      this.cursor.object.visible = cursorShown;
+      this.material.setShowStrokes(marks);
+      target.dispose();
+      this.requestRender();
+    }
   }
 
   /** The GPU's largest texture side (a plate is shrunk to it). */

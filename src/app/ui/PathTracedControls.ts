@@ -11,7 +11,7 @@ export interface PathTracedElements {
 }
 
 export class PathTracedControls {
-  constructor(private readonly ui: PathTracedElements, private readonly mode: PathTracedMode, handlers: { exportImage(): void; failed(message: string): void }) {
+  constructor(private readonly ui: PathTracedElements, private readonly mode: PathTracedMode, private readonly handlers: { exportImage(): void; failed(message: string): void; composite(): boolean }) {
     ui.pathTraced.addEventListener('change', () => mode.setEnabled(ui.pathTraced.checked));
     ui.exportImage.addEventListener('click', () => handlers.exportImage());
     mode.on('change', () => this.show());
@@ -27,7 +27,8 @@ export class PathTracedControls {
     this.mode.setEnabled(this.ui.pathTraced.checked);
   }
 
-  private show(): void {
+  /** Shows what Export image can do now (a background came or went). */
+  show(): void {
     const { state, samples } = this.mode;
     const { tracedReadout, exportImage } = this.ui;
     tracedReadout.hidden = state === 'off';
@@ -36,6 +37,6 @@ export class PathTracedControls {
       ? 'Real-time view · path tracing when the view rests'
       : samples === 0 ? 'Path tracing… (the first time, its shaders compile: seconds to a minute)'
       : `Path traced · ${samples.toLocaleString('en')} sample${samples === 1 ? '' : 's'}${samples >= MAX_TRACED_SAMPLES ? ' (done)' : ''}`;
-    exportImage.disabled = !(state === 'tracing' && samples > 0);
+    exportImage.disabled = !(state === 'tracing' && samples > 0) && !this.handlers.composite();
   }
 }
