@@ -8,6 +8,8 @@ import { fixturePath } from '../test/fixtures/fixturePath.ts';
 import { describe, expect, test } from 'vitest';
 import type { Download, Page } from 'playwright-core';
 import { readPixelsWithOiio } from '../test/environmentRenderer.ts';
+import { decodeRGBE } from '../src/core/formats/rgbe.ts';
+import { displayColor } from '../src/core/color/colorPick.ts';
 import {
   BACKGROUND, SCREENSHOTS, channelDistance, cornerSquare, drag, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
   waitForSolves, waitForComputedTransfer, frames, type RGB, withApp,
@@ -235,6 +237,40 @@ describe('into the photograph', () => {
     const hex = [1, 3, 5].map((k) => parseInt(picked.slice(k, k + 2), 16));
     for (let c = 0; c < 3; c++) expect(Math.abs(middle[c] - hex[c]), `composite middle ${middle} vs brush ${picked}`).toBeLessThanOrEqual(4);
     expect(await statusText(page)).toBe('Exported composite.png (the model in the photograph) and model.png (the model alone, transparent elsewhere), 600×400.');
+    expect(errors).toEqual([]);
+  });
+
+  test('an HDR plate shows its linear radiance × 2^(background exposure) through the display transform', async () => {
+    const bytes = readFileSync(fixturePath('hdri/studio_small_03_1k.hdr'));
+    const hdr = decodeRGBE(new Uint8Array(bytes), 'studio_small_03_1k.hdr');
+    await openBackground('studio_small_03_1k.hdr', bytes, 'image/vnd.radiance');
+    await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.includes('HDR (linear)'));
+    await frames(page);
+    const box = (await page.getByLabel('Viewport').boundingBox())!;
+    const scale = Math.min(box.width / hdr.width, box.height / hdr.height);
+    const frame = { x: box.x + (box.width - hdr.width * scale) / 2, y: box.y + (box.height - hdr.height * scale) / 2 };
+    // Points of the plate away from the model (left and right thirds, mid-height), each on a pixel centre.
+    const points = [[0.1, 0.3], [0.9, 0.3], [0.15, 0.6]].map(([fx, fy]) => {
+      const px = Math.floor(fx * hdr.width), py = Math.floor(fy * hdr.height);
+      return { px, py, at: [frame.x + (px + 0.5) * scale, frame.y + (py + 0.5) * scale] as [number, number] };
+    });
+    for (const ev of [0, 1.5]) {
+      if (ev !== 0) {
+        await page.getByLabel('Background exposure').evaluate((el, v) => {
+          (el as HTMLInputElement).value = String(v);
+          el.dispatchEvent(new Event('input', { bubbles: true }));
+          el.dispatchEvent(new Event('change', { bubbles: true }));
+        }, ev);
+        await frames(page);
+      }
+      const shown = await pixelsAt(page, points.map((p) => p.at));
+      points.forEach(({ px, py }, k) => {
+        const linear = [0, 1, 2].map((c) => hdr.data[3 * (py * hdr.width + px) + c]);
+        const expected = displayColor(linear.map((v) => v * 2 ** ev), 0).map((v) => Math.round(v * 255)) as RGB;
+        // (the view samples the plate between its pixels: a level or two where neighbours differ)
+        expect(channelDistance(shown[k], expected), `at ${ev} EV, plate pixel ${px},${py}: ${shown[k]} for ${expected}`).toBeLessThanOrEqual(3);
+      });
+    }
     expect(errors).toEqual([]);
   });
 });
