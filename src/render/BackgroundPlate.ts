@@ -4,12 +4,13 @@
 import { DataTexture, DataUtils, GLSL3, HalfFloatType, LinearFilter, RGBAFormat, ShaderMaterial, type WebGLRenderer } from 'three';
 import { FullScreenQuad } from 'three/examples/jsm/postprocessing/Pass.js';
 import type { RGBImage } from '../core/specular/cubeLayouts.ts';
-import { backgroundPlateFragmentShader, backgroundPlateVertexShader } from './backgroundPlate.glsl.ts';
+import { backgroundPlateFragmentShader } from './backgroundPlate.glsl.ts';
+import { fullScreenVertexShader } from './fullScreenQuad.glsl.ts';
 
 export class BackgroundPlate {
   private readonly material = new ShaderMaterial({
     glslVersion: GLSL3,
-    vertexShader: backgroundPlateVertexShader,
+    vertexShader: fullScreenVertexShader,
     fragmentShader: backgroundPlateFragmentShader,
     uniforms: { uPlate: { value: null }, uPlateGain: { value: 1 }, uExposureGain: { value: 1 } },
     depthTest: false,

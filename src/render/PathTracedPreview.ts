@@ -16,7 +16,8 @@ import { FullScreenQuad } from 'three/examples/jsm/postprocessing/Pass.js';
 import { WebGLPathTracer } from 'three-gpu-pathtracer';
 import type { RGBImage } from '../core/specular/cubeLayouts.ts';
 import type { PathTracerMaterial } from './pathTracerMaterial.ts';
-import { pathTracedDisplayFragmentShader, pathTracedDisplayVertexShader } from './pathTracedDisplay.glsl.ts';
+import { pathTracedDisplayFragmentShader } from './pathTracedDisplay.glsl.ts';
+import { fullScreenVertexShader } from './fullScreenQuad.glsl.ts';
 
 /**
  * Path segments traced from the eye (three-gpu-pathtracer's `bounces`): 2 is the camera ray's hit
@@ -64,7 +65,7 @@ export class PathTracedPreview {
     this.tracer.fadeDuration = 0;
     this.display = new ShaderMaterial({
       glslVersion: GLSL3,
-      vertexShader: pathTracedDisplayVertexShader,
+      vertexShader: fullScreenVertexShader,
       fragmentShader: pathTracedDisplayFragmentShader,
       uniforms: { uRender: { value: null }, uBackground: { value: new Vector3(...background) }, uExposureGain: { value: 1 } },
       depthTest: false,

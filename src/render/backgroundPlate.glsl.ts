@@ -4,14 +4,6 @@
 
 import { displayTransformGlsl } from './displayTransform.glsl.ts';
 
-export const backgroundPlateVertexShader = /* glsl */ `
-out vec2 vUv;
-void main() {
-  vUv = uv;
-  gl_Position = vec4(position.xy, 0.0, 1.0);
-}
-`;
-
 export const backgroundPlateFragmentShader = /* glsl */ `
 precision highp float;
 uniform sampler2D uPlate;

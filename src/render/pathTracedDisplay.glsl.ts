@@ -4,14 +4,6 @@
 
 import { displayTransformGlsl } from './displayTransform.glsl.ts';
 
-export const pathTracedDisplayVertexShader = /* glsl */ `
-out vec2 vUv;
-void main() {
-  vUv = uv;
-  gl_Position = vec4(position.xy, 0.0, 1.0);
-}
-`;
-
 export const pathTracedDisplayFragmentShader = /* glsl */ `
 precision highp float;
 uniform sampler2D uRender;
