@@ -117,7 +117,7 @@ describe('into the photograph', () => {
     expect(errors).toEqual([]);
   });
 
-  test('Field of view: typed degrees turn the camera\'s lens; a bad value says why and is put back', async () => {
+  test('Field of view: typed degrees turn the camera\'s lens; a bad value says why and is put back; Lock camera holds the view', async () => {
     // (on the plain viewport, where the model's outline is what is not the background)
     await page.getByRole('button', { name: 'Remove background' }).click();
     await frames(page);
@@ -136,6 +136,28 @@ describe('into the photograph', () => {
     expect(await field.inputValue()).toBe('20');
     await field.fill('35');
     await field.press('Enter');
+    // Lock camera: a right-drag (an orbit) leaves the view as it is; unlocked, it turns it.
+    const rightDrag = async () => {
+      const box = (await page.getByLabel('Viewport').boundingBox())!;
+      const centre: [number, number] = [box.x + box.width / 2, box.y + box.height / 2];
+      await page.mouse.move(...centre);
+      await page.mouse.down({ button: 'right' });
+      await page.mouse.move(centre[0] + 150, centre[1], { steps: 6 });
+      await page.mouse.up({ button: 'right' });
+      await frames(page);
+    };
+    // (no tool in hand, so no brush outline follows the pointer)
+    await page.getByLabel('Viewport').focus();
+    await page.keyboard.press('Escape');
+    await page.getByLabel('Lock camera').check();
+    const locked = await viewportGrid(page);
+    await rightDrag();
+    expect((await viewportGrid(page)).pixels).toEqual(locked.pixels);
+    await page.getByLabel('Lock camera').uncheck();
+    await rightDrag();
+    const turned = (await viewportGrid(page)).pixels.filter((p, k) => channelDistance(p, locked.pixels[k]) > 8).length;
+    expect(turned).toBeGreaterThan(200);
+    await page.getByRole('button', { name: 'Diffuse brush', exact: true }).click();
     await page.getByRole('button', { name: 'Undo', exact: true }).click();
     await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.includes('patches.png'));
     expect(errors).toEqual([]);
