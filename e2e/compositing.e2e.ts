@@ -9,7 +9,8 @@ import { describe, expect, test } from 'vitest';
 import type { Download, Page } from 'playwright-core';
 import { readPixelsWithOiio } from '../test/environmentRenderer.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
-import { displayColor } from '../src/core/color/colorPick.ts';
+import { displayColor, srgbToLinear } from '../src/core/color/colorPick.ts';
+import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
 import {
   BACKGROUND, SCREENSHOTS, channelDistance, cornerSquare, drag, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
   waitForSolves, waitForComputedTransfer, frames, type RGB, withApp,
@@ -160,6 +161,43 @@ describe('into the photograph', () => {
     await page.getByRole('button', { name: 'Diffuse brush', exact: true }).click();
     await page.getByRole('button', { name: 'Undo', exact: true }).click();
     await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.includes('patches.png'));
+    expect(errors).toEqual([]);
+  });
+
+  test('Shadow catcher: the plate darkens in front of the model\'s feet (ratio < 0.85), stays as it was far away, and comes back exactly when off', async () => {
+    type Hook = { __illumbrush: { camera(): { position: number[] }; project(points: number[][]): number[][] } };
+    const frame = await plateFrameOnPage();
+    // The ground's contact point is the model's lowest vertex; look at the ground just in front of it (towards the camera).
+    const bunny = builtinMesh('bunny');
+    let low = 0;
+    for (let v = 0; v < bunny.positions.length / 3; v++) if (bunny.positions[3 * v + 1] < bunny.positions[3 * low + 1]) low = v;
+    const contact = [0, 1, 2].map((k) => bunny.positions[3 * low + k]);
+    const eye = (await page.evaluate(() => (window as unknown as Hook).__illumbrush.camera())).position;
+    const toward = [eye[0] - contact[0], 0, eye[2] - contact[2]], length = Math.hypot(toward[0], toward[2]);
+    let radius = 0;
+    for (let v = 0; v < bunny.positions.length / 3; v++) radius = Math.max(radius, Math.hypot(...[0, 1, 2].map((k) => bunny.positions[3 * v + k] - contact[k])));
+    // Ground points ever further in front of the contact: the first that shows the plate (not the model's own foot).
+    const ground = Array.from({ length: 30 }, (_, k) => (0.01 + 0.01 * k) * radius).map((d) => [contact[0] + (d * toward[0]) / length, contact[1], contact[2] + (d * toward[2]) / length]);
+    const projected = (await page.evaluate((p) => (window as unknown as Hook).__illumbrush.project(p), ground)) as [number, number][];
+    const seen = await pixelsAt(page, projected);
+    const first = seen.findIndex((p) => PATCHES.some((patch) => channelDistance(p, patch) <= 1));
+    expect(first, `no ground point in front of the feet shows the plate: ${seen.slice(0, 5)}`).toBeGreaterThanOrEqual(0);
+    const points = [projected[first], projected[Math.min(projected.length - 1, first + 3)]];
+    const far = frame.at(...patchPoint(0));
+    const before = await pixelsAt(page, [...points, far]);
+    await page.getByLabel('Shadow catcher').check();
+    await page.waitForFunction(() => /Shadow catcher on/.test(document.querySelector('[role=status]')?.textContent ?? ''), undefined, { timeout: 60_000 });
+    await frames(page);
+    const on = await pixelsAt(page, [...points, far]);
+    await screenshot(page, '74-shadow-catcher');
+    const linear = (c: number) => srgbToLinear(c / 255);
+    const ratios = points.map((_, k) => [0, 1, 2].map((c) => linear(on[k][c]) / linear(before[k][c])));
+    console.log(`shadow catcher: ${(0.01 + 0.01 * first).toFixed(2)} radii in front of the contact: ratio ${ratios.map((r) => r.map((x) => x.toFixed(3)).join('/')).join(', ')}; far pixel ${before[2]} → ${on[2]}`);
+    expect(Math.max(...ratios[0])).toBeLessThan(0.85);
+    expect(channelDistance(on[2], before[2])).toBeLessThanOrEqual(2);
+    await page.getByLabel('Shadow catcher').uncheck();
+    await frames(page);
+    expect(await pixelsAt(page, [...points, far])).toEqual(before);
     expect(errors).toEqual([]);
   });
 

@@ -13,6 +13,7 @@ import { Viewport } from '../render/Viewport.ts';
 import { bindCommands } from './commands.ts';
 import { Backdrop } from './Backdrop.ts';
 import { ColorPicking } from './ColorPicking.ts';
+import { ShadowCatching } from './ShadowCatching.ts';
 import { DEFAULT_FOV } from '../core/formats/Session.ts';
 import { installDebugHook } from './debugHook.ts';
 import type { DesignEdit, DesignSteps } from './DesignDocument.ts';
@@ -69,6 +70,7 @@ export class App {
   private readonly files: FileActions;
   private readonly backdrop: Backdrop;
   private readonly colorPicking: ColorPicking;
+  private readonly shadowCatching: ShadowCatching;
   private readonly exports: ExportActions;
   private readonly pathTraced: PathTracedMode;
   private readonly pathTracedControls: PathTracedControls;
@@ -181,6 +183,7 @@ export class App {
       this.specularPanel.showSession(shown.session);
       this.panel.showModel(shown.model);
       this.backdrop.show(shown);
+      this.shadowCatching?.show(shown);
       this.pathTracedControls.show();
       this.selection.follow(shown);
     });
@@ -210,6 +213,7 @@ export class App {
         setPref('brushIntensity', intensity);
       },
     });
+    this.shadowCatching = new ShadowCatching({ status, viewport, engine, checkbox: ui.shadowCatcher, state });
     this.backdrop.setView(this.prefs.fieldOfView, this.prefs.lockCamera);
     this.applyDisplayPrefs();
     bindCommands({

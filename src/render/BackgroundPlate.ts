@@ -17,14 +17,14 @@ export class BackgroundPlate {
     depthWrite: false,
   });
   private readonly quad = new FullScreenQuad(this.material);
-  private texture: DataTexture | null = null;
+  private texture_: DataTexture | null = null;
   /** The plate shown (null: none), in pixels. */
   image: RGBImage | null = null;
 
   /** Shows `image` (linear RGB, row 0 at the top; null removes the plate). */
   setImage(image: RGBImage | null): void {
-    this.texture?.dispose();
-    this.texture = null;
+    this.texture_?.dispose();
+    this.texture_ = null;
     this.image = image;
     if (image) {
       const { width, height, data } = image;
@@ -36,12 +36,12 @@ export class BackgroundPlate {
         half[4 * p + 2] = DataUtils.toHalfFloat(data[3 * p + 2]);
         half[4 * p + 3] = one;
       }
-      this.texture = new DataTexture(half, width, height, RGBAFormat, HalfFloatType);
-      this.texture.magFilter = LinearFilter;
-      this.texture.minFilter = LinearFilter;
-      this.texture.needsUpdate = true;
+      this.texture_ = new DataTexture(half, width, height, RGBAFormat, HalfFloatType);
+      this.texture_.magFilter = LinearFilter;
+      this.texture_.minFilter = LinearFilter;
+      this.texture_.needsUpdate = true;
     }
-    this.material.uniforms.uPlate.value = this.texture;
+    this.material.uniforms.uPlate.value = this.texture_;
   }
 
   /** EV: the plate's radiance is its pixel value × 2^exposure. */
@@ -54,8 +54,21 @@ export class BackgroundPlate {
     this.material.uniforms.uExposureGain.value = 2 ** exposure;
   }
 
+  /** The plate's texture (null: none) and its gains, for the shadow catcher that shows it darkened. */
+  get texture(): DataTexture | null {
+    return this.texture_;
+  }
+
+  get plateGain(): number {
+    return this.material.uniforms.uPlateGain.value as number;
+  }
+
+  get exposureGain(): number {
+    return this.material.uniforms.uExposureGain.value as number;
+  }
+
   /** Draws the plate into the renderer's current viewport. */
   draw(renderer: WebGLRenderer): void {
-    if (this.texture) this.quad.render(renderer);
+    if (this.texture_) this.quad.render(renderer);
   }
 }

@@ -29,6 +29,7 @@ import type { RGBImage } from '../core/specular/cubeLayouts.ts';
 import { DEFAULT_FOV } from '../core/formats/Session.ts';
 import { plateFrame, viewFieldOfView, type Rect } from '../core/compositing/plateFrame.ts';
 import { BackgroundPlate } from './BackgroundPlate.ts';
+import { ShadowCatcherMesh } from './ShadowCatcherMesh.ts';
 
 /** Background, as the sRGB code values the page's CSS uses for the viewport (#2a2d33). */
 export const VIEWPORT_BACKGROUND_SRGB = [0x2a, 0x2d, 0x33] as const;
@@ -62,6 +63,8 @@ export class Viewport {
   readonly plate = new BackgroundPlate();
   /** Vertical field of view, degrees: of the plate's frame when there is a plate, else of the view. */
   private frameFov = DEFAULT_FOV;
+  /** The ground that catches the model's shadow on the plate (setShadowCatcher), or none. */
+  private catcher: ShadowCatcherMesh | null = null;
   private readonly scene = new Scene();
   private model: { mesh: Mesh; view: ModelView } | null = null;
   private readonly frame = new FrameBatch(() => this.render());
@@ -222,6 +225,34 @@ export class Viewport {
     this.updateProjection();
   }
 
+  /** Shows a shadow-catching ground (shadowCatcher.ts; null: none), over the plate only. */
+  setShadowCatcher(ground: TriangleMesh | null): void {
+    if (this.catcher) {
+      this.scene.remove(this.catcher.mesh);
+      this.catcher.dispose();
+      this.catcher = null;
+    }
+    if (ground) {
+      this.catcher = new ShadowCatcherMesh(ground);
+      this.scene.add(this.catcher.mesh);
+    }
+    this.requestRender();
+  }
+
+  /** The ground's shadow ratio per vertex (RGB), as shadowRatio gives it. */
+  setShadowRatio(ratio: Float32Array): void {
+    this.catcher?.setRatio(ratio);
+    this.requestRender();
+  }
+
+  /** The catcher shows the plate within `frame` (drawing-buffer pixels, bottom-left origin); hidden without a plate. */
+  private placeCatcher(frame: readonly [number, number, number, number]): void {
+    if (!this.catcher) return;
+    const { plate } = this;
+    this.catcher.mesh.visible = plate.texture !== null;
+    this.catcher.setPlate(plate.texture, plate.plateGain, plate.exposureGain, frame);
+  }
+
   /** The vertical field of view (degrees): of the plate's frame when there is a plate, else of the view. */
   get fieldOfView(): number {
     return this.frameFov;
@@ -275,6 +306,8 @@ export class Viewport {
       renderer.clear();
       if (withPlate) this.plate.draw(renderer);
       renderer.clearDepth();
+      this.placeCatcher([0, 0, width, height]);
+      if (this.catcher) this.catcher.mesh.visible &&= withPlate;
       renderer.render(this.scene, camera);
       const bottomUp = new Uint8Array(4 * width * height);
       renderer.readRenderTargetPixels(target, 0, 0, width, height, bottomUp);
@@ -322,9 +355,12 @@ export class Viewport {
       this.plate.draw(renderer);
       renderer.setViewport(0, 0, this.width, this.height);
       renderer.clearDepth();
+      const ratio = renderer.getPixelRatio();
+      this.placeCatcher([frame.x * ratio, (this.height - frame.y - frame.height) * ratio, frame.width * ratio, frame.height * ratio]);
       renderer.render(this.scene, this.camera);
       renderer.autoClear = true;
     } else {
+      if (this.catcher) this.catcher.mesh.visible = false;
       this.renderer.render(this.scene, this.camera);
     }
     this.corner.render(this.renderer, this.camera, this.width, this.height);

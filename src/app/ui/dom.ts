@@ -68,6 +68,7 @@ export function findControls() {
     backgroundExposureValue: byId('background-exposure-value', HTMLSpanElement),
     fieldOfView: byId('field-of-view', HTMLInputElement),
     lockCamera: byId('lock-camera', HTMLInputElement),
+    shadowCatcher: byId('shadow-catcher', HTMLInputElement),
     backgroundReadout: byId('background-readout', HTMLParagraphElement),
     pickColor: byId('pick-color', HTMLButtonElement),
     pickRing: byId('pick-ring', HTMLDivElement),
