@@ -56,5 +56,10 @@ describe('shadow catcher', () => {
     const light = Float64Array.from({ length: 3 * n }, (_, k) => 0.3 + 0.1 * (k % 5));
     expect(Array.from(shadowRatio(open, bands, light)).every((r) => Math.abs(r - 1) < 1e-6)).toBe(true);
     expect(Array.from(shadowRatio(open, bands, new Float64Array(3 * n)))).toEqual([1, 1, 1, 1, 1, 1]);
+    // A transfer computed at more bands serves fewer: its first bands² coefficients.
+    const wide = new Float32Array(2 * 9);
+    unshadowedTransfer(3, 0, 1, 0, wide, 0);
+    unshadowedTransfer(3, 0, 1, 0, wide, 9);
+    expect(Array.from(shadowRatio(wide, bands, light, [0, 1, 0], 9)).every((r) => Math.abs(r - 1) < 1e-6)).toBe(true);
   });
 });

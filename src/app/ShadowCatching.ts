@@ -83,11 +83,6 @@ export class ShadowCatching {
   private update(): void {
     const { ground, lighting } = this;
     if (!ground?.transfer || !lighting) return;
-    const n = GROUND_BANDS * GROUND_BANDS, k = lighting.bands * lighting.bands;
-    const count = ground.transfer.length / n;
-    // The transfer's first bands² coefficients are those of `bands` bands.
-    const prefix = new Float32Array(count * k);
-    for (let v = 0; v < count; v++) prefix.set(ground.transfer.subarray(v * n, v * n + k), v * k);
-    this.host.viewport.setShadowRatio(shadowRatio(prefix, lighting.bands, lighting.coefficients));
+    this.host.viewport.setShadowRatio(shadowRatio(ground.transfer, lighting.bands, lighting.coefficients, [0, 1, 0], GROUND_BANDS * GROUND_BANDS));
   }
 }

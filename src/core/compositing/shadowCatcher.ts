@@ -65,19 +65,22 @@ export function groundTransfer(model: TriangleMesh, ground: TriangleMesh, option
 /**
  * r = (T_s · L) / (T_u · L) per ground vertex and channel (RGB, clamped to 0…1; 1 where the open
  * ground receives no light), for the lighting's SH coefficients (coefficient-major RGB, `bands`).
+ * `stride`: the transfer's coefficients a vertex (default bands²; more when it was computed at
+ * more bands — its first bands² are those of `bands` bands).
  */
-export function shadowRatio(transfer: Float32Array, bands: number, coefficients: ArrayLike<number>, normal: readonly [number, number, number] = [0, 1, 0]): Float32Array {
+export function shadowRatio(transfer: Float32Array, bands: number, coefficients: ArrayLike<number>, normal: readonly [number, number, number] = [0, 1, 0], stride = bands * bands): Float32Array {
   const n = bands * bands;
+  if (stride < n) throw new RangeError(`shadow catcher: ${stride} transfer coefficients a vertex for ${bands} bands`);
   const open = new Float64Array(n);
   unshadowedTransfer(bands, normal[0], normal[1], normal[2], open);
   const unshadowed = [0, 0, 0];
   for (let i = 0; i < n; i++) for (let c = 0; c < 3; c++) unshadowed[c] += open[i] * coefficients[3 * i + c];
-  const count = transfer.length / n;
+  const count = transfer.length / stride;
   const out = new Float32Array(3 * count);
   for (let v = 0; v < count; v++) {
     for (let c = 0; c < 3; c++) {
       let shadowed = 0;
-      for (let i = 0; i < n; i++) shadowed += transfer[v * n + i] * coefficients[3 * i + c];
+      for (let i = 0; i < n; i++) shadowed += transfer[v * stride + i] * coefficients[3 * i + c];
       out[3 * v + c] = unshadowed[c] > 0 ? Math.min(1, Math.max(0, shadowed / unshadowed[c])) : 1;
     }
   }
