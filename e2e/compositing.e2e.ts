@@ -11,6 +11,7 @@ import { readPixelsWithOiio } from '../test/environmentRenderer.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { displayColor, srgbToLinear } from '../src/core/color/colorPick.ts';
 import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
+import { boundsDiagonal, meshBounds } from '../src/core/mesh/meshBounds.ts';
 import {
   BACKGROUND, SCREENSHOTS, channelDistance, cornerSquare, drag, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
   waitForSolves, waitForComputedTransfer, frames, type RGB, withApp,
@@ -195,7 +196,49 @@ describe('into the photograph', () => {
     console.log(`shadow catcher: ${(0.01 + 0.01 * first).toFixed(2)} radii in front of the contact: ratio ${ratios.map((r) => r.map((x) => x.toFixed(3)).join('/')).join(', ')}; far pixel ${before[2]} → ${on[2]}`);
     expect(Math.max(...ratios[0])).toBeLessThan(0.85);
     expect(channelDistance(on[2], before[2])).toBeLessThanOrEqual(2);
+
+    // Ground height and pitch move the ground (one undo step each); the design keeps them over a reload.
+    const groundShown = (key: string) => page.waitForFunction((k) => (document.querySelector('#shadow-catcher') as HTMLElement).dataset.shown === k, key, { timeout: 60_000 });
+    await groundShown('0 0 0');
+    const diagonal = boundsDiagonal(meshBounds(bunny));
+    const slide = async (label: string, value: number) => {
+      await page.getByLabel(label, { exact: true }).evaluate((el, v) => {
+        (el as HTMLInputElement).value = String(v);
+        el.dispatchEvent(new Event('input', { bubbles: true }));
+        el.dispatchEvent(new Event('change', { bubbles: true }));
+      }, value);
+    };
+    const lower = Number((-0.06 * diagonal).toFixed(4));
+    await slide('Ground height', lower);
+    const height = await page.getByLabel('Ground height', { exact: true }).inputValue();
+    await slide('Ground pitch', 8);
+    const moved = `${height} 8 0`;
+    await groundShown(moved);
+    await frames(page);
+    const placed = await pixelsAt(page, [...points, far]);
+    await screenshot(page, '74-shadow-catcher-moved');
+    console.log(`ground ${moved}: ${placed.slice(0, 2).join(' | ')} (level: ${on.slice(0, 2).join(' | ')})`);
+    expect(Math.max(channelDistance(placed[0], on[0]), channelDistance(placed[1], on[1])), 'the shadow moved with the ground').toBeGreaterThan(2);
+    expect(channelDistance(placed[2], before[2])).toBeLessThanOrEqual(2);
+    await page.getByRole('button', { name: 'Undo' }).click();
+    await page.getByRole('button', { name: 'Undo' }).click();
+    await groundShown('0 0 0');
+    await frames(page);
+    expect(await pixelsAt(page, [...points, far]), 'Undo: the level ground\'s shadow again').toEqual(on);
+    await page.getByRole('button', { name: 'Redo' }).click();
+    await page.getByRole('button', { name: 'Redo' }).click();
+    await groundShown(moved);
+    await page.waitForTimeout(1200); // (the autosave's debounce)
+    await page.reload();
+    await waitForComputedTransfer(page);
+    await groundShown(moved);
+    await frames(page);
+    expect(await page.getByLabel('Shadow catcher').isChecked()).toBe(true);
+    expect(await page.getByLabel('Ground pitch', { exact: true }).inputValue()).toBe('8');
+    expect(await pixelsAt(page, [...points, far]), 'after a reload: the same ground, the same shadow').toEqual(placed);
+
     await page.getByLabel('Shadow catcher').uncheck();
+    await groundShown('off');
     await frames(page);
     expect(await pixelsAt(page, [...points, far])).toEqual(before);
     expect(errors).toEqual([]);

@@ -120,6 +120,16 @@ describe('background and camera', () => {
     expect(Object.keys(JSON.parse(serializeSession(bare)))).not.toContain('background');
   });
 
+  it('the shadow catcher\'s ground is read with its defaults (off, level, at the lowest point), written back with its unknown fields', () => {
+    const s = parseSession(JSON.stringify({ ...HEAD, ground: { shadowCatcher: true, pitch: 12.5, note: 'table' } }), FILE);
+    expect(s.ground).toStrictEqual({ shadowCatcher: true, height: 0, pitch: 12.5, roll: 0, extra: { note: 'table' } });
+    const written = JSON.parse(serializeSession(s));
+    expect(written.ground).toStrictEqual({ shadowCatcher: true, height: 0, pitch: 12.5, roll: 0, note: 'table' });
+    expect(parseSession(serializeSession(s), FILE)).toStrictEqual(s);
+    expect(parseSession(JSON.stringify({ ...HEAD, ground: {} }), FILE).ground).toStrictEqual({ shadowCatcher: false, height: 0, pitch: 0, roll: 0 });
+    expect(Object.keys(JSON.parse(serializeSession(parseSession(JSON.stringify(HEAD), FILE))))).not.toContain('ground');
+  });
+
   it('keep their unknown fields (fast-check, seed 12)', () => {
     const num = fc.double({ min: -100, max: 100, noNaN: true, noDefaultInfinity: true });
     const arbitrary = fc.record({
@@ -259,6 +269,11 @@ describe('bad fields → SessionError naming the file and field', () => {
     ['camera position of 2', { ...HEAD, camera: { position: [0, 3], target: [0, 0, 0] } }, 'camera.position', /expected 3 numbers, got 2/],
     ['camera fov 0', { ...HEAD, camera: { position: [0, 0, 3], target: [0, 0, 0], fov: 0 } }, 'camera.fov', /from 1 to 150/],
     ['camera fov 180', { ...HEAD, camera: { position: [0, 0, 3], target: [0, 0, 0], fov: 180 } }, 'camera.fov', /from 1 to 150/],
+    ['ground a list', { ...HEAD, ground: [0, 1, 0] }, 'ground', /expected an object/],
+    ['ground catcher a string', { ...HEAD, ground: { shadowCatcher: 'yes' } }, 'ground.shadowCatcher', /true or false/],
+    ['ground height a string', { ...HEAD, ground: { height: '0.1' } }, 'ground.height', /finite number/],
+    ['ground pitch past 80°', { ...HEAD, ground: { pitch: 95 } }, 'ground.pitch', /from −80 to 80/],
+    ['ground roll past −80°', { ...HEAD, ground: { roll: -81 } }, 'ground.roll', /from −80 to 80/],
     ['camera looking at itself', { ...HEAD, camera: { position: [1, 2, 3], target: [1, 2, 3] } }, 'camera.target', /is the camera's position/],
   ])('%s', (_name, json, field, reason) => {
     const error = sessionError(json);

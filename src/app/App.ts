@@ -213,7 +213,7 @@ export class App {
         setPref('brushIntensity', intensity);
       },
     });
-    this.shadowCatching = new ShadowCatching({ status, viewport, engine, checkbox: ui.shadowCatcher, state });
+    this.shadowCatching = new ShadowCatching({ status, viewport, engine, controls: ui, state, commit });
     this.backdrop.setView(this.prefs.fieldOfView, this.prefs.lockCamera);
     this.applyDisplayPrefs();
     bindCommands({

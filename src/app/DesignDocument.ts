@@ -8,7 +8,7 @@
 // points, ~100 bytes each), and undo gives back the very objects of the earlier state, which
 // serialise to the same bytes. States must never be modified in place.
 
-import type { Material, Session, SolverSettings, Stroke, TransferSettings } from '../core/formats/Session.ts';
+import type { GroundSettings, Material, Session, SolverSettings, Stroke, TransferSettings } from '../core/formats/Session.ts';
 import type { Quaternion } from '../core/math/geometry.ts';
 import type { DesignState, LoadedPlate } from './DesignState.ts';
 import { History } from './History.ts';
@@ -30,6 +30,8 @@ export type DesignEdit =
   | { kind: 'specularFaceSize'; faceSize: number }
   /** A photograph behind the model (null: none), at `exposure` EV (session `background`). */
   | { kind: 'background'; plate: LoadedPlate | null; exposure: number }
+  /** The shadow catcher's ground: on or off, its height and tilt (session `ground`). */
+  | { kind: 'ground'; ground: GroundSettings }
   /** Another model, or a session opened from a file: the whole state at once. */
   | { kind: 'replace'; state: DesignState };
 
@@ -119,6 +121,11 @@ export function applyEdit(state: DesignState, edit: DesignEdit): DesignState {
       const kept = session.background?.image === plate.ref ? session.background : {};
       next.session.background = { ...kept, image: plate.ref, exposure };
       return next;
+    }
+    case 'ground': {
+      const now = session.ground, next = edit.ground;
+      if (now && now.shadowCatcher === next.shadowCatcher && now.height === next.height && now.pitch === next.pitch && now.roll === next.roll) return state;
+      return withSessionChange(state, { ground: { ...next, ...(now?.extra ? { extra: now.extra } : {}) } });
     }
     case 'replace':
       return edit.state;

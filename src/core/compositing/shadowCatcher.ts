@@ -11,37 +11,54 @@
 // modelled).
 
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
+import { boundsDiagonal, meshBounds } from '../mesh/meshBounds.ts';
 import { planeGrid } from '../mesh/primitives.ts';
 import { computeTransferWithContext, createTransferContext, type TransferOptions } from '../prt/computeTransfer.ts';
 import { unshadowedTransfer } from '../sh/cosineLobe.ts';
 
 export interface GroundPlaneOptions {
-  /** Height of the ground (y, model units); default the model's lowest point. */
+  /** Height of the ground above the model's lowest point (y, model units; default 0). */
   height?: number;
+  /** Tilt of the ground, degrees: +Y turned by `roll` about Z, then by `pitch` about X (default level). */
+  pitch?: number;
+  roll?: number;
   /** Half the plane's side, in bounding-sphere radii of the model (default 3). */
   extent?: number;
   /** Quads along a side (default 48). */
   cells?: number;
 }
 
-/** A square grid in the plane y = height under the model's centre, normals +Y (the ground, seen from above). */
+/** The ground's unit normal for a tilt (degrees): R_x(pitch) · R_z(roll) · +Y. */
+export function groundNormal(pitch = 0, roll = 0): [number, number, number] {
+  const p = pitch * Math.PI / 180, r = roll * Math.PI / 180;
+  return [-Math.sin(r), Math.cos(r) * Math.cos(p), Math.cos(r) * Math.sin(p)];
+}
+
+/**
+ * A square grid under the model, normals all `groundNormal(pitch, roll)` (the ground, seen from
+ * above): the level grid centred under the model's box, at `height` above its lowest point, turned
+ * by the tilt about that centre point.
+ */
 export function groundPlane(model: TriangleMesh, options: GroundPlaneOptions = {}): TriangleMesh {
-  const p = model.positions;
-  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-  for (let v = 0; v < p.length / 3; v++) for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], p[3 * v + k]); hi[k] = Math.max(hi[k], p[3 * v + k]); }
+  const bounds = meshBounds(model), { lo, hi } = bounds;
   if (!(lo[0] <= hi[0])) throw new RangeError('shadow catcher: the model has no vertices');
-  const radius = Math.max(1e-9, Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2);
-  const height = options.height ?? lo[1];
+  const radius = Math.max(1e-9, boundsDiagonal(bounds) / 2);
   const grid = planeGrid(2 * (options.extent ?? 3) * radius, options.cells ?? 48);
-  const cx = (lo[0] + hi[0]) / 2, cz = (lo[2] + hi[2]) / 2;
-  const positions = grid.positions.slice();
+  const centre = [(lo[0] + hi[0]) / 2, lo[1] + (options.height ?? 0), (lo[2] + hi[2]) / 2];
+  const pitch = (options.pitch ?? 0) * Math.PI / 180, roll = (options.roll ?? 0) * Math.PI / 180;
+  const cp = Math.cos(pitch), sp = Math.sin(pitch), cr = Math.cos(roll), sr = Math.sin(roll);
+  const positions = new Float32Array(grid.positions.length);
   for (let v = 0; v < positions.length / 3; v++) {
-    positions[3 * v] += cx;
-    positions[3 * v + 1] = height;
-    positions[3 * v + 2] += cz;
+    // The level grid point (x, 0, z) about the centre, through R_z(roll) then R_x(pitch).
+    const x = grid.positions[3 * v], z = grid.positions[3 * v + 2];
+    const rx = cr * x, ry = sr * x;
+    positions[3 * v] = centre[0] + rx;
+    positions[3 * v + 1] = centre[1] + cp * ry - sp * z;
+    positions[3 * v + 2] = centre[2] + sp * ry + cp * z;
   }
+  const [nx, ny, nz] = groundNormal(options.pitch, options.roll);
   const normals = new Float32Array(positions.length);
-  for (let v = 0; v < positions.length / 3; v++) normals[3 * v + 1] = 1;
+  for (let v = 0; v < positions.length / 3; v++) { normals[3 * v] = nx; normals[3 * v + 1] = ny; normals[3 * v + 2] = nz; }
   return { positions, normals, indices: grid.indices };
 }
 

@@ -73,6 +73,22 @@ export interface CameraSettings {
   extra?: Record<string, unknown>;
 }
 
+/**
+ * The shadow catcher's ground (docs/contract.md `ground`, this project's addition): a plane under
+ * the model at `height` above its lowest point (model units), its normal +Y turned by `roll` about
+ * Z and then `pitch` about X (degrees), through the point under the model's centre.
+ */
+export interface GroundSettings {
+  shadowCatcher: boolean;
+  height: number;
+  pitch: number;
+  roll: number;
+  extra?: Record<string, unknown>;
+}
+
+/** The ground's tilt is at most this far from level (degrees) in a session. */
+export const MAX_GROUND_TILT = 80;
+
 /** The vertical field of view the app opens with when a session names none (degrees). */
 export const DEFAULT_FOV = 35;
 
@@ -86,6 +102,7 @@ export interface Session {
   strokes: Stroke[];
   background?: Background;
   camera?: CameraSettings;
+  ground?: GroundSettings;
   /** Top-level fields this version does not know, written back unchanged. */
   extra?: Record<string, unknown>;
 }

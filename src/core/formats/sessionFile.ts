@@ -5,7 +5,7 @@
 // Errors are SessionErrors naming the file and the field path, e.g.
 //   "s.ibsession.json: strokes[0].color: expected 3 numbers, got 2".
 
-import { defaultSession, DEFAULT_FOV, SESSION_FORMAT, SESSION_VERSION, type Background, type CameraSettings, type Material, type Session, type SolverSettings, type Stroke, type TransferSettings } from './Session.ts';
+import { defaultSession, DEFAULT_FOV, SESSION_FORMAT, SESSION_VERSION, type Background, type CameraSettings, type GroundSettings, MAX_GROUND_TILT, type Material, type Session, type SolverSettings, type Stroke, type TransferSettings } from './Session.ts';
 import type { Quaternion, SurfacePoint, Vec3 } from '../math/geometry.ts';
 import { SessionError } from './SessionError.ts';
 import { MAX_SH_BANDS } from '../sh/basis.ts';
@@ -18,7 +18,8 @@ type JsonObject = Record<string, unknown>;
 /** A path point may carry unknown fields too; they are kept like everywhere else. */
 export type SurfacePointWithExtra = SurfacePoint & { extra?: Record<string, unknown> };
 
-const TOP_KEYS = ['format', 'version', 'mesh', 'material', 'transfer', 'solver', 'rotation', 'strokes', 'background', 'camera'];
+const TOP_KEYS = ['format', 'version', 'mesh', 'material', 'transfer', 'solver', 'rotation', 'strokes', 'background', 'camera', 'ground'];
+const GROUND_KEYS = ['shadowCatcher', 'height', 'pitch', 'roll'];
 const BACKGROUND_KEYS = ['image', 'exposure'];
 const CAMERA_KEYS = ['position', 'target', 'fov'];
 /** Field of view, degrees: narrower than a long telephoto's, wider than a fisheye's, is an error. */
@@ -202,6 +203,23 @@ function parseCamera(r: FieldReader, value: unknown): CameraSettings | undefined
   return camera;
 }
 
+function parseGround(r: FieldReader, value: unknown): GroundSettings | undefined {
+  if (value === undefined) return undefined;
+  const obj = r.object(value, 'ground');
+  const ground: GroundSettings = {
+    shadowCatcher: obj.shadowCatcher === undefined ? false : r.boolean(obj.shadowCatcher, 'ground.shadowCatcher'),
+    height: obj.height === undefined ? 0 : r.number(obj.height, 'ground.height'),
+    pitch: obj.pitch === undefined ? 0 : r.number(obj.pitch, 'ground.pitch'),
+    roll: obj.roll === undefined ? 0 : r.number(obj.roll, 'ground.roll'),
+  };
+  for (const key of ['pitch', 'roll'] as const) {
+    if (Math.abs(ground[key]) > MAX_GROUND_TILT) r.fail(`ground.${key}`, `expected degrees from −${MAX_GROUND_TILT} to ${MAX_GROUND_TILT}, got ${ground[key]}`);
+  }
+  const extra = r.extra(obj, GROUND_KEYS);
+  if (extra) ground.extra = extra;
+  return ground;
+}
+
 function parseStroke(r: FieldReader, value: unknown, field: string): Stroke {
   const obj = r.object(value, field);
   if (obj.id === undefined) r.fail(`${field}.id`, 'missing (every stroke needs an id)');
@@ -307,6 +325,8 @@ export function parseSession(text: string, fileName: string): Session {
   if (background) session.background = background;
   const camera = parseCamera(r, top.camera);
   if (camera) session.camera = camera;
+  const ground = parseGround(r, top.ground);
+  if (ground) session.ground = ground;
   const extra = r.extra(top, TOP_KEYS);
   if (extra) session.extra = extra;
   return session;
@@ -345,6 +365,7 @@ export function serializeSession(session: Session): string {
     strokes: session.strokes.map(strokeJson),
     ...(session.background ? { background: withExtra({ image: session.background.image, exposure: session.background.exposure }, session.background.extra) } : {}),
     ...(session.camera ? { camera: withExtra({ position: session.camera.position, target: session.camera.target, fov: session.camera.fov }, session.camera.extra) } : {}),
+    ...(session.ground ? { ground: withExtra({ shadowCatcher: session.ground.shadowCatcher, height: session.ground.height, pitch: session.ground.pitch, roll: session.ground.roll }, session.ground.extra) } : {}),
   }, session.extra);
   return prettyJson(json, '') + '\n';
 }
