@@ -2,13 +2,14 @@
 // Path-traced preview, let samples gather: the painted places look as the real-time view shows
 // them (within 10 % in linear radiance); orbiting returns to the real-time view, and the trace
 // starts over once the view rests; Export image writes render.png and render.exr, read back here
-// by OpenImageIO.
+// by OpenImageIO. Over a photograph the traced model sits on the plate and its shadow catcher as
+// the real-time view draws them.
 import { describe, expect, test } from 'vitest';
 import type { Download, Page } from 'playwright-core';
 import { linearToSrgb, srgbToLinear } from '../src/core/color/colorPick.ts';
 import { readPixelsWithOiio } from '../test/environmentRenderer.ts';
 import {
-  cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, viewportGrid, waitForSolves, type RGB, withApp,
+  BACKGROUND, channelDistance, cornerSquare, drag, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, viewportGrid, waitForSolves, type RGB, withApp,
 } from './harness.ts';
 
 let page: Page;
@@ -142,4 +143,45 @@ describe('path-traced preview', () => {
     expect(await page.getByRole('button', { name: 'Export image' }).isDisabled()).toBe(true);
     expect(errors).toEqual([]);
   });
+
+  test('over a photograph: the plate and its shadow catcher around the traced model as in the real-time view', async () => {
+    // A plate of one colour the lit model never shows, so that its pixels are told apart exactly.
+    const plate: RGB = [150, 110, 170];
+    const png = Buffer.from(await page.evaluate(async ([r, g, b]) => {
+      const canvas = new OffscreenCanvas(640, 400);
+      const context = canvas.getContext('2d')!;
+      context.fillStyle = `rgb(${r}, ${g}, ${b})`;
+      context.fillRect(0, 0, 640, 400);
+      return Array.from(new Uint8Array(await (await canvas.convertToBlob({ type: 'image/png' })).arrayBuffer()));
+    }, plate));
+    const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.getByRole('button', { name: 'Open background', exact: true }).click()]);
+    await chooser.setFiles({ name: 'lilac.png', mimeType: 'image/png', buffer: png });
+    await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.startsWith('lilac.png'));
+    await frames(page);
+    const corner = await cornerSquare(page);
+    const outsideCorner = ([x, y]: [number, number]) => x < corner.x - 4 || y < corner.y - 4;
+    const bare = await viewportGrid(page, 6);
+    // The plate's own pixels (not the model's, nor its edges): where the catcher may darken them.
+    const open = bare.points.filter((p, k) => outsideCorner(p) && channelDistance(bare.pixels[k], plate) === 0);
+    const model = bare.points.filter((p, k) => outsideCorner(p) && channelDistance(bare.pixels[k], plate) > 30 && channelDistance(bare.pixels[k], BACKGROUND) > 3);
+    await page.getByLabel('Shadow catcher').check();
+    await page.waitForFunction(() => (document.querySelector('#shadow-catcher') as HTMLElement).dataset.shown === '0 0 0', undefined, { timeout: 60_000 });
+    await frames(page);
+    const realTime = await pixelsAt(page, open);
+    const shadowed = realTime.filter((p) => srgbToLinear(p[1] / 255) < 0.85 * srgbToLinear(plate[1] / 255)).length;
+    await page.getByRole('checkbox', { name: 'Path-traced preview' }).check();
+    await expect.poll(tracedSamples, { timeout: 120_000, interval: 250 }).toBeGreaterThanOrEqual(2);
+    const traced = await pixelsAt(page, open);
+    const tracedModel = await pixelsAt(page, model);
+    await screenshot(page, '53-path-traced-over-plate');
+    const same = traced.filter((p, k) => channelDistance(p, realTime[k]) <= 1).length;
+    console.log(`path traced over a plate: ${same} of ${open.length} plate pixels as in the real-time view (${shadowed} of them in the catcher's shadow); ` +
+      `${tracedModel.filter((p) => channelDistance(p, plate) > 30).length} of ${model.length} model pixels traced`);
+    expect(shadowed, 'the catcher darkens some of the plate').toBeGreaterThan(10);
+    // (a pixel of the real-time view's anti-aliased edge may be covered a little in the trace)
+    expect(same / open.length).toBeGreaterThan(0.98);
+    expect(tracedModel.filter((p) => channelDistance(p, plate) > 30).length / model.length).toBeGreaterThan(0.95);
+    await page.getByRole('checkbox', { name: 'Path-traced preview' }).uncheck();
+    expect(errors).toEqual([]);
+  }, 200_000);
 });

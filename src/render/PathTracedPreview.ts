@@ -2,7 +2,7 @@
 // lat-long map Export writes — rendered progressively by three-gpu-pathtracer (a BVH path tracer in
 // WebGL2 fragment shaders, on three-mesh-bvh), with the session's material as
 // pathTracerMaterial.ts maps it. Each `sample()` traces one tile of one sample per pixel into the
-// tracer's float target (the running mean) and draws that target on the canvas through the
+// tracer's float target (the running mean); `draw()` blends that target over the canvas through the
 // real-time view's display transform (pathTracedDisplay.glsl.ts).
 //
 // three-gpu-pathtracer 0.0.28 marks its WebGL class deprecated in favour of a WebGPU one; the app
@@ -10,7 +10,7 @@
 
 import {
   DataTexture, DoubleSide, EquirectangularReflectionMapping, FloatType, GLSL3, LinearFilter, Mesh, MeshPhysicalMaterial, RGBAFormat,
-  Scene, ShaderMaterial, Vector3, type BufferGeometry, type PerspectiveCamera, type WebGLRenderer,
+  NormalBlending, Scene, ShaderMaterial, type BufferGeometry, type PerspectiveCamera, type WebGLRenderer,
 } from 'three';
 import { FullScreenQuad } from 'three/examples/jsm/postprocessing/Pass.js';
 import { WebGLPathTracer } from 'three-gpu-pathtracer';
@@ -53,8 +53,7 @@ export class PathTracedPreview {
   private readonly display: ShaderMaterial;
   private readonly quad: FullScreenQuad;
 
-  /** `background`: the viewport's clear colour as display code values (0–1). */
-  constructor(private readonly renderer: WebGLRenderer, background: readonly [number, number, number]) {
+  constructor(private readonly renderer: WebGLRenderer) {
     this.tracer = new WebGLPathTracer(renderer);
     this.tracer.bounces = PATH_TRACED_BOUNCES;
     // Drawn by `draw` below, with no delay, fade or raster fallback of the tracer's own.
@@ -67,7 +66,9 @@ export class PathTracedPreview {
       glslVersion: GLSL3,
       vertexShader: fullScreenVertexShader,
       fragmentShader: pathTracedDisplayFragmentShader,
-      uniforms: { uRender: { value: null }, uBackground: { value: new Vector3(...background) }, uExposureGain: { value: 1 } },
+      uniforms: { uRender: { value: null }, uExposureGain: { value: 1 } },
+      transparent: true,
+      blending: NormalBlending,
       depthTest: false,
       depthWrite: false,
     });
@@ -116,14 +117,12 @@ export class PathTracedPreview {
     this.tracer.setCamera(camera);
   }
 
-  /** Traces the next tile (at the renderer's drawing-buffer size) and draws the render so far. */
+  /** Traces the next tile (at the renderer's drawing-buffer size) into the render so far. */
   sample(): void {
-    if (!this.mesh || !this.environment) return;
-    this.tracer.renderSample();
-    this.draw();
+    if (this.mesh && this.environment) this.tracer.renderSample();
   }
 
-  /** Draws the render so far over the whole drawing buffer. */
+  /** Blends the render so far over the whole drawing buffer as drawn (alpha: the model's coverage). */
   draw(): void {
     this.display.uniforms.uRender.value = this.tracer.target.texture;
     const autoClear = this.renderer.autoClear;

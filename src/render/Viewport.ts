@@ -184,8 +184,7 @@ export class Viewport {
   async pathTraced(): Promise<PathTracedPreview> {
     if (!this.traced) {
       const { PathTracedPreview } = await import('./PathTracedPreview.ts');
-      const [r, g, b] = VIEWPORT_BACKGROUND_SRGB;
-      this.traced ??= new PathTracedPreview(this.renderer, [r / 255, g / 255, b / 255]);
+      this.traced ??= new PathTracedPreview(this.renderer);
     }
     return this.traced;
   }
@@ -339,24 +338,27 @@ export class Viewport {
     this.fitClipPlanes();
     this.renderer.setViewport(0, 0, this.width, this.height);
     if (this.tracing && this.traced) {
-      if (this.traced.samples < MAX_TRACED_SAMPLES) {
-        this.traced.sample();
+      // The traced model over the plate and its shadow catcher as the real-time view draws them.
+      const { renderer, traced } = this;
+      if (traced.samples < MAX_TRACED_SAMPLES) {
+        traced.sample();
         this.requestRender();
-      } else {
-        this.traced.draw();
       }
+      renderer.setViewport(0, 0, this.width, this.height);
+      renderer.autoClear = false;
+      renderer.clear();
+      if (this.plate.image) {
+        this.drawPlate();
+        if (this.catcher?.mesh.visible) renderer.render(this.catcher.mesh, this.camera);
+      }
+      traced.draw();
+      renderer.autoClear = true;
     } else if (this.plate.image) {
       // The plate into its frame, then the model over it (and over the bars beside it).
-      const frame = this.plateRect()!;
       const { renderer } = this;
       renderer.autoClear = false;
       renderer.clear();
-      renderer.setViewport(frame.x, this.height - frame.y - frame.height, frame.width, frame.height);
-      this.plate.draw(renderer);
-      renderer.setViewport(0, 0, this.width, this.height);
-      renderer.clearDepth();
-      const ratio = renderer.getPixelRatio();
-      this.placeCatcher([frame.x * ratio, (this.height - frame.y - frame.height) * ratio, frame.width * ratio, frame.height * ratio]);
+      this.drawPlate();
       renderer.render(this.scene, this.camera);
       renderer.autoClear = true;
     } else {
@@ -365,6 +367,18 @@ export class Viewport {
     }
     this.corner.render(this.renderer, this.camera, this.width, this.height);
     this.onRendered?.();
+  }
+
+  /** The plate into its frame (the bars beside it left as cleared) and the catcher placed to show it; depth cleared for the model. */
+  private drawPlate(): void {
+    const { renderer } = this;
+    const frame = this.plateRect()!;
+    renderer.setViewport(frame.x, this.height - frame.y - frame.height, frame.width, frame.height);
+    this.plate.draw(renderer);
+    renderer.setViewport(0, 0, this.width, this.height);
+    renderer.clearDepth();
+    const ratio = renderer.getPixelRatio();
+    this.placeCatcher([frame.x * ratio, (this.height - frame.y - frame.height) * ratio, frame.width * ratio, frame.height * ratio]);
   }
 
   /** Near/far tight around the model wherever the camera has zoomed to (depth precision). */
