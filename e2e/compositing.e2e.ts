@@ -9,7 +9,7 @@ import { describe, expect, test } from 'vitest';
 import type { Download, Page } from 'playwright-core';
 import { readPixelsWithOiio } from '../test/environmentRenderer.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
-import { displayColor, srgbToLinear } from '../src/core/color/colorPick.ts';
+import { displayColor, linearToSrgb, srgbToLinear } from '../src/core/color/colorPick.ts';
 import { builtinMesh } from '../src/core/mesh/builtinMeshes.ts';
 import { boundsDiagonal, meshBounds } from '../src/core/mesh/meshBounds.ts';
 import {
@@ -374,6 +374,42 @@ describe('into the photograph', () => {
         expect(channelDistance(shown[k], expected), `at ${ev} EV, plate pixel ${px},${py}: ${shown[k]} for ${expected}`).toBeLessThanOrEqual(3);
       });
     }
+
+    // Export image: composite.exr is the picture's linear radiance, the PNG that through the display transform.
+    const got: Download[] = [];
+    page.on('download', (d) => got.push(d));
+    await page.getByRole('button', { name: 'Export image' }).click();
+    await expect.poll(() => got.length, { timeout: 30_000 }).toBe(3);
+    page.removeAllListeners('download');
+    const files = new Map(await Promise.all(got.map(async (d) => [d.suggestedFilename(), (await d.path())!] as const)));
+    expect([...files.keys()].sort()).toEqual(['composite.exr', 'composite.png', 'model.png']);
+    const exr = readPixelsWithOiio(files.get('composite.exr')!), png = readPixelsWithOiio(files.get('composite.png')!, { unassociatedAlpha: true });
+    expect([exr.width, exr.height, exr.channels]).toEqual([hdr.width, hdr.height, 3]);
+    const gain = 2 ** 1.5;
+    let worstPlate = 0;
+    for (const { px, py } of points) {
+      for (let c = 0; c < 3; c++) {
+        const expected = hdr.data[3 * (py * hdr.width + px) + c] * gain;
+        // (the plate's texture is half float: 11 significant bits)
+        worstPlate = Math.max(worstPlate, Math.abs(exr.values[3 * (py * hdr.width + px) + c] - expected) / Math.max(expected, 1e-3));
+      }
+    }
+    expect(worstPlate, 'composite.exr off the model: the plate\'s radiance × 2^1.5').toBeLessThan(1e-3);
+    // Everywhere but on the model's edge (radiance over 1 the PNG clips): the PNG is the EXR
+    // displayed, to a level. On the anti-aliased edge (model.png's alpha between 0 and 255) the EXR
+    // averages the samples in linear light, the PNG their display code values.
+    const alone = readPixelsWithOiio(files.get('model.png')!, { unassociatedAlpha: true });
+    let worstPng = 0, compared = 0, edges = 0, onModel = 0;
+    for (let i = 0; i < hdr.width * hdr.height; i += 5) {
+      const alpha = alone.values[4 * i + 3];
+      if (alpha !== 0 && alpha !== 255) { edges++; continue; }
+      compared++;
+      if (alpha === 255) onModel++;
+      for (let c = 0; c < 3; c++) worstPng = Math.max(worstPng, Math.abs(png.values[4 * i + c] - 255 * linearToSrgb(exr.values[3 * i + c])));
+    }
+    console.log(`composite.exr: plate pixels within ${worstPlate.toExponential(2)} of the HDR × 2^1.5; PNG = display(EXR) within ${worstPng.toFixed(2)} levels at ${compared} pixels (${onModel} on the model; ${edges} on its edge left out)`);
+    expect(onModel).toBeGreaterThan(1000);
+    expect(worstPng).toBeLessThanOrEqual(1.5);
     expect(errors).toEqual([]);
   });
 });

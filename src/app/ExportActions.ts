@@ -98,9 +98,11 @@ export class ExportActions {
     const { status, viewport } = this.host;
     const composite = viewport.composite(true), model = viewport.composite(false);
     if (!composite || !model) return;
+    const linear = this.host.state()?.plate?.hdr ? viewport.linearComposite() : null;
     try {
-      downloadAll(await compositeFiles(composite, model));
-      status.show(`Exported composite.png (the model in the photograph) and model.png (the model alone, transparent elsewhere), ${composite.width}×${composite.height}.`);
+      downloadAll(await compositeFiles(composite, model, linear));
+      const exr = linear ? ', and composite.exr (its linear radiance)' : '';
+      status.show(`Exported composite.png (the model in the photograph) and model.png (the model alone, transparent elsewhere)${exr}, ${composite.width}×${composite.height}.`);
     } catch (error) {
       status.error(`Export image failed: ${(error as Error).message}`);
     }

@@ -35,14 +35,21 @@ export async function pngOf(width: number, height: number, bytes: Uint8ClampedAr
 /**
  * The real-time composite at the plate's resolution (Export image with a background): the
  * picture with the photograph (composite.png) and the model alone over transparency (model.png),
- * both display-encoded as the view shows them.
+ * both display-encoded as the view shows them; with an HDR plate also composite.exr, the
+ * picture's linear radiance (32-bit float RGB).
  */
-export async function compositeFiles(composite: { width: number; height: number; data: Uint8ClampedArray<ArrayBuffer> }, model: { data: Uint8ClampedArray<ArrayBuffer> }): Promise<OutputFile[]> {
+export async function compositeFiles(
+  composite: { width: number; height: number; data: Uint8ClampedArray<ArrayBuffer> },
+  model: { data: Uint8ClampedArray<ArrayBuffer> },
+  linear: RGBImage | null,
+): Promise<OutputFile[]> {
   const { width, height } = composite;
-  return [
+  const files: OutputFile[] = [
     { name: 'composite.png', bytes: await pngOf(width, height, composite.data), type: 'image/png' },
     { name: 'model.png', bytes: await pngOf(width, height, model.data), type: 'image/png' },
   ];
+  if (linear) files.push({ name: 'composite.exr', bytes: await encodeImageAsync(linear, 'exr') as Uint8Array<ArrayBuffer>, type: 'image/x-exr' });
+  return files;
 }
 
 export async function renderFiles(render: { image: RGBImage; alpha: Float32Array }, exposure: number): Promise<OutputFile[]> {

@@ -4,6 +4,7 @@
 import { DataTexture, DataUtils, GLSL3, HalfFloatType, LinearFilter, RGBAFormat, ShaderMaterial, type WebGLRenderer } from 'three';
 import { FullScreenQuad } from 'three/examples/jsm/postprocessing/Pass.js';
 import type { RGBImage } from '../core/specular/cubeLayouts.ts';
+import { displayUniforms } from './displayTransform.glsl.ts';
 import { backgroundPlateFragmentShader } from './backgroundPlate.glsl.ts';
 import { fullScreenVertexShader } from './fullScreenQuad.glsl.ts';
 
@@ -12,7 +13,7 @@ export class BackgroundPlate {
     glslVersion: GLSL3,
     vertexShader: fullScreenVertexShader,
     fragmentShader: backgroundPlateFragmentShader,
-    uniforms: { uPlate: { value: null }, uPlateGain: { value: 1 }, uExposureGain: { value: 1 } },
+    uniforms: { uPlate: { value: null }, uPlateGain: { value: 1 }, ...displayUniforms() },
     depthTest: false,
     depthWrite: false,
   });
@@ -52,6 +53,11 @@ export class BackgroundPlate {
   /** The viewport's exposure (the display transform's gain, as the model's). */
   setExposure(exposure: number): void {
     this.material.uniforms.uExposureGain.value = 2 ** exposure;
+  }
+
+  /** Draws linear radiance (a float target) rather than display code values (displayTransform.glsl.ts). */
+  setLinearOutput(on: boolean): void {
+    this.material.uniforms.uLinearOutput.value = on;
   }
 
   /** The plate's texture (null: none) and its gains, for the shadow catcher that shows it darkened. */

@@ -2,6 +2,7 @@
 // specular light's shared uniforms (SpecularCubeTexture.ts), which it reads without copies.
 
 import { GLSL3, ShaderMaterial, Vector3, type DataTexture } from 'three';
+import { displayUniforms } from './displayTransform.glsl.ts';
 import type { Vec3 } from '../core/math/geometry.ts';
 import { LIGHTING_UNIFORM_LENGTH, prtFragmentShader, prtVertexShader } from './prtShading.glsl.ts';
 import { packTransfer, transferTexture, TRANSFER_TEXTURE_WIDTH } from './transferTexture.ts';
@@ -34,7 +35,7 @@ export class PrtMaterial extends ShaderMaterial {
         uTexelsPerVertex: { value: 0 },
         uLighting: { value: lightingUniformArray() },
         uAlbedo: { value: new Vector3(0.8, 0.8, 0.8) },
-        uExposureGain: { value: 1 },
+        ...displayUniforms(),
         uShowStrokes: { value: true },
         ...specularUniforms,
       },

@@ -3,6 +3,7 @@
 
 import { BufferAttribute, BufferGeometry, GLSL3, Mesh, ShaderMaterial, type Texture } from 'three';
 import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
+import { displayUniforms } from './displayTransform.glsl.ts';
 import { shadowCatcherFragmentShader, shadowCatcherVertexShader } from './shadowCatcher.glsl.ts';
 
 export class ShadowCatcherMesh {
@@ -10,7 +11,7 @@ export class ShadowCatcherMesh {
     glslVersion: GLSL3,
     vertexShader: shadowCatcherVertexShader,
     fragmentShader: shadowCatcherFragmentShader,
-    uniforms: { uPlate: { value: null }, uPlateGain: { value: 1 }, uExposureGain: { value: 1 }, uFrame: { value: [0, 0, 1, 1] } },
+    uniforms: { uPlate: { value: null }, uPlateGain: { value: 1 }, ...displayUniforms(), uFrame: { value: [0, 0, 1, 1] } },
   });
   readonly mesh: Mesh;
 

@@ -8,7 +8,7 @@
 // instead, a tile a frame, frames coming until it has MAX_TRACED_SAMPLES samples.
 
 import {
-  Box3, BufferAttribute, BufferGeometry, Color, LinearSRGBColorSpace, MOUSE, Mesh, PerspectiveCamera, Scene, Sphere, UnsignedByteType, Vector3, WebGLRenderTarget, WebGLRenderer,
+  Box3, BufferAttribute, BufferGeometry, Color, FloatType, LinearSRGBColorSpace, MOUSE, Mesh, PerspectiveCamera, Scene, Sphere, UnsignedByteType, Vector3, WebGLRenderTarget, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
@@ -284,11 +284,32 @@ export class Viewport {
    * false: the model alone, alpha 0 where it is not. Null without a plate.
    */
   composite(withPlate: boolean): { width: number; height: number; data: Uint8ClampedArray<ArrayBuffer> } | null {
+    const rendered = this.renderComposite(withPlate, false);
+    if (!rendered) return null;
+    const { width, height, pixels } = rendered;
+    return { width, height, data: new Uint8ClampedArray(pixels.buffer as ArrayBuffer) };
+  }
+
+  /**
+   * The composite with the plate as linear radiance (the plate's × 2^background exposure, the
+   * model's own; no display exposure or encoding), row 0 at the top, for an EXR. Null without a plate.
+   */
+  linearComposite(): RGBImage | null {
+    const rendered = this.renderComposite(true, true);
+    if (!rendered) return null;
+    const { width, height, pixels } = rendered;
+    const data = new Float32Array(3 * width * height);
+    for (let i = 0; i < width * height; i++) for (let c = 0; c < 3; c++) data[3 * i + c] = pixels[4 * i + c];
+    return { width, height, data };
+  }
+
+  /** The composite rendered off-screen: RGBA, row 0 at the top, bytes or (linear) floats. */
+  private renderComposite(withPlate: boolean, linear: boolean): { width: number; height: number; pixels: Uint8Array | Float32Array } | null {
     const image = this.plate.image;
     if (!image) return null;
     const { width, height } = image;
     const { renderer } = this;
-    const target = new WebGLRenderTarget(width, height, { type: UnsignedByteType, samples: 4 });
+    const target = new WebGLRenderTarget(width, height, { type: linear ? FloatType : UnsignedByteType, samples: 4 });
     const camera = this.camera.clone();
     camera.aspect = width / height;
     camera.fov = this.frameFov; // the plate's frame is the whole picture
@@ -297,6 +318,12 @@ export class Viewport {
     this.cursor.object.visible = false;
     const marks = this.material.showStrokes;
     this.material.setShowStrokes(false);
+    const linearMaterials = [this.material, this.catcher?.material].filter((m) => m !== undefined);
+    const setLinear = (on: boolean) => {
+      this.plate.setLinearOutput(on);
+      for (const material of linearMaterials) material.uniforms.uLinearOutput.value = on;
+    };
+    setLinear(linear);
     const clear = renderer.getClearColor(new Color()), clearAlpha = renderer.getClearAlpha();
     try {
       renderer.setRenderTarget(target);
@@ -308,17 +335,18 @@ export class Viewport {
       this.placeCatcher([0, 0, width, height]);
       if (this.catcher) this.catcher.mesh.visible &&= withPlate;
       renderer.render(this.scene, camera);
-      const bottomUp = new Uint8Array(4 * width * height);
+      const bottomUp = linear ? new Float32Array(4 * width * height) : new Uint8Array(4 * width * height);
       renderer.readRenderTargetPixels(target, 0, 0, width, height, bottomUp);
-      const data = new Uint8ClampedArray(4 * width * height);
-      for (let y = 0; y < height; y++) data.set(bottomUp.subarray(4 * width * (height - 1 - y), 4 * width * (height - y)), 4 * width * y);
-      return { width, height, data };
+      const pixels = linear ? new Float32Array(4 * width * height) : new Uint8Array(4 * width * height);
+      for (let y = 0; y < height; y++) pixels.set(bottomUp.subarray(4 * width * (height - 1 - y), 4 * width * (height - y)), 4 * width * y);
+      return { width, height, pixels };
     } finally {
       renderer.autoClear = true;
       renderer.setRenderTarget(null);
       renderer.setClearColor(clear, clearAlpha);
       this.cursor.object.visible = cursorShown;
       this.material.setShowStrokes(marks);
+      setLinear(false);
       target.dispose();
       this.requestRender();
     }
