@@ -181,6 +181,14 @@ describe('path-traced preview', () => {
     // (a pixel of the real-time view's anti-aliased edge may be covered a little in the trace)
     expect(same / open.length).toBeGreaterThan(0.98);
     expect(tracedModel.filter((p) => channelDistance(p, plate) > 30).length / model.length).toBeGreaterThan(0.95);
+    // Export image: the composite at the photograph's resolution and the traced render, both.
+    const names: string[] = [];
+    page.on('download', (d) => names.push(d.suggestedFilename()));
+    await page.getByRole('button', { name: 'Export image' }).click();
+    await expect.poll(() => names.length, { timeout: 30_000 }).toBe(4);
+    page.removeAllListeners('download');
+    expect(names.sort()).toEqual(['composite.png', 'model.png', 'render.exr', 'render.png']);
+    expect(await page.getByRole('status').textContent()).toMatch(/^Exported composite\.png .*, 640×400; render\.png and render\.exr \(\d+×\d+, \d+ samples per pixel\)\.$/);
     await page.getByRole('checkbox', { name: 'Path-traced preview' }).uncheck();
     expect(errors).toEqual([]);
   }, 200_000);

@@ -71,38 +71,33 @@ export class ExportActions {
   }
 
   /**
-   * The path-traced preview as render.png (as shown) and render.exr (linear); with a background
-   * and no preview, the real-time composite at the photograph's resolution.
+   * With a background, the real-time composite at the photograph's resolution (composite.png,
+   * model.png, and composite.exr for an HDR plate); with path-traced samples, the preview as
+   * render.png (as shown) and render.exr (linear). Both when there are both.
    */
   async exportImage(): Promise<void> {
-    const { status, pathTraced } = this.host;
-    const render = pathTraced.radiance();
+    const { status, pathTraced, viewport } = this.host;
     const samples = pathTraced.samples;
-    if ((!render || samples === 0) && this.host.state()?.plate) {
-      await this.exportComposite();
-      return;
-    }
-    if (!render || samples === 0) {
-      status.show('Export image saves the path-traced preview: turn on Path-traced preview and let the view rest until it has samples.');
+    const render = samples > 0 ? pathTraced.radiance() : null;
+    const plate = this.host.state()?.plate;
+    if (!render && !plate) {
+      status.show('Export image saves the path-traced preview or the model in a photograph: turn on Path-traced preview and let the view rest until it has samples, or Open background.');
       return;
     }
     try {
-      downloadAll(await renderFiles(render, this.host.exposure()));
-      status.show(`Exported render.png and render.exr (${render.image.width}×${render.image.height}, ${plural(samples, 'sample')} per pixel).`);
-    } catch (error) {
-      status.error(`Export image failed: ${(error as Error).message}`);
-    }
-  }
-
-  private async exportComposite(): Promise<void> {
-    const { status, viewport } = this.host;
-    const composite = viewport.composite(true), model = viewport.composite(false);
-    if (!composite || !model) return;
-    const linear = this.host.state()?.plate?.hdr ? viewport.linearComposite() : null;
-    try {
-      downloadAll(await compositeFiles(composite, model, linear));
-      const exr = linear ? ', and composite.exr (its linear radiance)' : '';
-      status.show(`Exported composite.png (the model in the photograph) and model.png (the model alone, transparent elsewhere)${exr}, ${composite.width}×${composite.height}.`);
+      const files: OutputFile[] = [], said: string[] = [];
+      const composite = plate ? viewport.composite(true) : null, model = plate ? viewport.composite(false) : null;
+      if (composite && model) {
+        const linear = plate?.hdr ? viewport.linearComposite() : null;
+        files.push(...await compositeFiles(composite, model, linear));
+        said.push(`composite.png (the model in the photograph) and model.png (the model alone, transparent elsewhere)${linear ? ', and composite.exr (its linear radiance)' : ''}, ${composite.width}×${composite.height}`);
+      }
+      if (render) {
+        files.push(...await renderFiles(render, this.host.exposure()));
+        said.push(`render.png and render.exr (${render.image.width}×${render.image.height}, ${plural(samples, 'sample')} per pixel)`);
+      }
+      downloadAll(files);
+      status.show(`Exported ${said.join('; ')}.`);
     } catch (error) {
       status.error(`Export image failed: ${(error as Error).message}`);
     }
