@@ -14,8 +14,8 @@ const { solveQP: quadprogSolveQP } = createRequire(import.meta.url)('quadprog') 
   solveQP: (D: number[][], d: number[], A: number[][], b: number[]) => QuadprogResult;
 };
 
-/** min ½xᵀHx − gᵀx s.t. A x ≥ 0 by quadprog (1-based arrays; A's columns are the constraints). */
-function quadprog(H: Float64Array, g: Float64Array, A: Float64Array, m: number, n: number): Float64Array {
+/** min ½xᵀHx − gᵀx s.t. A x ≥ lower (default 0) by quadprog (1-based arrays; A's columns are the constraints). */
+function quadprog(H: Float64Array, g: Float64Array, A: Float64Array, m: number, n: number, lower?: ArrayLike<number>): Float64Array {
   const D: number[][] = [[]], d: number[] = [0], Am: number[][] = [[]], b: number[] = [0];
   for (let i = 1; i <= n; i++) {
     D[i] = [0];
@@ -24,7 +24,7 @@ function quadprog(H: Float64Array, g: Float64Array, A: Float64Array, m: number, 
     for (let j = 1; j <= n; j++) D[i][j] = H[(i - 1) * n + j - 1];
     for (let j = 1; j <= m; j++) Am[i][j] = A[(j - 1) * n + i - 1];
   }
-  for (let j = 1; j <= m; j++) b[j] = 0;
+  for (let j = 1; j <= m; j++) b[j] = lower ? lower[j - 1] : 0;
   const result = quadprogSolveQP(D, d, Am, b);
   if (result.message) throw new Error(`quadprog: ${result.message}`);
   return Float64Array.from(result.solution.slice(1));
@@ -172,6 +172,50 @@ describe('dual active-set QP (Goldfarb–Idnani)', () => {
       }),
       { seed: 42, numRuns: 200 },
     );
+  });
+
+  test('with lower bounds A x ≥ b (b ≤ 0), cold and warm-started, agrees with quadprog (fast-check, seed 13)', () => {
+    let binding = 0;
+    fc.assert(
+      fc.property(fc.integer({ min: 2, max: 12 }), fc.integer({ min: 1, max: 60 }), fc.integer(), (n, m, seed) => {
+        const random = rng(seed);
+        const B = Array.from({ length: (n + 2) * n }, () => random() - 0.5);
+        const H = new Float64Array(n * n);
+        for (let i = 0; i < n; i++) {
+          for (let j = 0; j < n; j++) for (let r = 0; r < n + 2; r++) H[i * n + j] += B[r * n + i] * B[r * n + j];
+          H[i * n + i] += 0.01;
+        }
+        const g = Float64Array.from({ length: n }, () => 4 * (random() - 0.5));
+        const A = Float64Array.from({ length: m * n }, () => random() - 0.5);
+        // Bounds below zero: x = 0 is strictly feasible (quadprog needs an interior), and they often bind.
+        const lower = Float64Array.from({ length: m }, () => -0.02 - random());
+        const theirs = quadprog(H, g, A, m, n, lower);
+        let scale = 1;
+        for (let i = 0; i < n; i++) scale = Math.max(scale, Math.abs(theirs[i]));
+        const qp = new DualActiveSetQP(n);
+        qp.setHessian(H);
+        const cold = qp.solve(g, A, m, { lower });
+        expect(cold.converged).toBe(true);
+        const coldX = cold.x.slice();
+        for (let i = 0; i < n; i++) expect(Math.abs(coldX[i] - theirs[i])).toBeLessThan(1e-8 * scale);
+        if (cold.active.length > 0) binding++;
+        for (let j = 0; j < m; j++) {
+          let s = 0;
+          for (let i = 0; i < n; i++) s += A[j * n + i] * coldX[i];
+          expect(s - lower[j]).toBeGreaterThanOrEqual(-1e-9 * scale);
+        }
+        // Warm-started from its own active set, and from a wrong one (every constraint): the same answer.
+        for (const warmStart of [Array.from(cold.active), Array.from({ length: m }, (_, j) => j)]) {
+          const warm = qp.solve(g, A, m, { lower, warmStart });
+          expect(warm.converged).toBe(true);
+          for (let i = 0; i < n; i++) expect(Math.abs(warm.x[i] - theirs[i])).toBeLessThan(1e-8 * scale);
+        }
+      }),
+      { seed: 13, numRuns: 200 },
+    );
+    expect(binding).toBeGreaterThan(100);
+    // A bound above zero would make x = 0 infeasible: refused.
+    expect(() => solveQP(Float64Array.from([1]), Float64Array.from([0]), Float64Array.from([1]), 1, 1, { lower: [0.5] })).toThrow(/not ≤ 0/);
   });
 
   test('satisfies the KKT conditions on random problems, degenerate ones included (fast-check, seed 7)', () => {

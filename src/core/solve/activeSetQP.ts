@@ -1,5 +1,5 @@
-// Strictly convex QP with homogeneous inequality constraints,
-//   minimise ½ xᵀH x − gᵀx  subject to  A x ≥ 0,
+// Strictly convex QP with inequality constraints,
+//   minimise ½ xᵀH x − gᵀx  subject to  A x ≥ b,  b ≤ 0 (homogeneous, b = 0, unless given),
 // by the dual active-set method of Goldfarb & Idnani ("A numerically stable dual method for
 // solving strictly convex quadratic programs", Math. Programming 27, 1983) — the method of the
 // `quadprog` package, rewritten here on typed arrays with a warm start.
@@ -10,9 +10,11 @@
 // unconstrained minimum H⁻¹g. Its factorisation: with H = L Lᵀ and N the active constraint
 // normals (columns), Jᵀ N = [R; 0] where J = L⁻ᵀ Q (Q orthogonal) and R is upper triangular;
 // J₁ (the first |W| columns of J) spans the constrained part and J₂ its complement, so
-//   x = J₂ J₂ᵀ g,  u = −R⁻¹ J₁ᵀ g    (for b = 0),
+//   x = J₂ J₂ᵀ g + J₁ R⁻ᵀ b_W,  u = R⁻¹ (R⁻ᵀ b_W − J₁ᵀ g)
+// (Jᵀ H J = I makes J₁ᵀ H x = R⁻ᵀ b_W; N_Wᵀ J₁ = Rᵀ and N_Wᵀ J₂ = 0 make N_Wᵀ x = b_W),
 // and for a new constraint n⁺ (d = Jᵀn⁺) the primal step direction is z = J₂ d₂ and the dual one
 // r = R⁻¹ d₁. Adding and dropping constraints update J and R by Givens rotations, O(n²) each.
+// b enters only the start and each constraint's slack aⱼ·x − bⱼ; b ≤ 0 keeps x = 0 feasible.
 //
 // Warm start (for re-solving while painting, where H and g change a little): the previous
 // solution's binding constraints are factored in first, then the one with the most negative
@@ -42,6 +44,8 @@ export interface QPOptions {
   rowNorm?: number;
   /** Iteration cap (a guard against cycling in degenerate cases); default 50·n + 1000. */
   maxIterations?: number;
+  /** b, the constraints' right-hand sides (length m, each ≤ 0): A x ≥ b. Default 0. */
+  lower?: ArrayLike<number>;
 }
 
 /** A constraint counts as violated when aⱼ·x < −VIOLATION_TOLERANCE · ‖aⱼ‖ ‖x‖ (relative, so scale-free). */
@@ -106,8 +110,8 @@ export class DualActiveSetQP {
   }
 
   /**
-   * Minimises ½xᵀHx − gᵀx s.t. A x ≥ 0, A the m × n row-major constraint matrix. H is the one
-   * given to setHessian().
+   * Minimises ½xᵀHx − gᵀx s.t. A x ≥ b (b = options.lower, default 0), A the m × n row-major
+   * constraint matrix. H is the one given to setHessian().
    */
   solve(g: ArrayLike<number>, A: Float64Array, m: number, options: QPOptions = {}): QPSolution {
     const n = this.n;
@@ -115,6 +119,16 @@ export class DualActiveSetQP {
     if (g.length < n) throw new RangeError(`solve: QP linear term needs ${n} values, got ${g.length}`);
     if (A.length < m * n) throw new RangeError(`solve: QP constraint matrix needs ${m}×${n} values, got ${A.length}`);
     const maxIterations = options.maxIterations ?? 50 * n + 1000;
+    const lower = options.lower;
+    let lowerNorm = 0;
+    if (lower) {
+      if (lower.length < m) throw new RangeError(`solve: QP lower bounds need ${m} values, got ${lower.length}`);
+      for (let j = 0; j < m; j++) {
+        if (!(lower[j] <= 0)) throw new RangeError(`solve: QP lower bound ${j} is ${lower[j]}, not ≤ 0 (x = 0 must be feasible)`);
+        lowerNorm = Math.max(lowerNorm, -lower[j]);
+      }
+    }
+    const bound = (j: number) => (lower ? lower[j] : 0);
     let rowNorm = options.rowNorm ?? 0;
     if (options.rowNorm === undefined) {
       for (let j = 0; j < m; j++) {
@@ -145,11 +159,12 @@ export class DualActiveSetQP {
       for (;;) {
         const q = this.q;
         if (q === 0) break;
-        // u = −R⁻¹ J₁ᵀ g
+        // u = R⁻¹ (R⁻ᵀ b_W − J₁ᵀ g)
+        this.activeBoundsThroughR(bound, r);
         for (let i = 0; i < q; i++) {
           let s = 0;
           for (let k = 0; k < n; k++) s += J[i * n + k] * g[k];
-          d[i] = -s;
+          d[i] = r[i] - s;
         }
         this.backSubstitute(d, u);
         let worst = -1, worstValue = 0;
@@ -161,12 +176,16 @@ export class DualActiveSetQP {
       }
     }
 
-    // x = J₂ J₂ᵀ g (the unconstrained minimum H⁻¹g when nothing is active).
+    // x = J₂ J₂ᵀ g + J₁ R⁻ᵀ b_W (the unconstrained minimum H⁻¹g when nothing is active).
     x.fill(0);
     for (let c = this.q; c < n; c++) {
       let s = 0;
       for (let k = 0; k < n; k++) s += J[c * n + k] * g[k];
       for (let k = 0; k < n; k++) x[k] += s * J[c * n + k];
+    }
+    if (lower && this.q > 0) {
+      this.activeBoundsThroughR(bound, r);
+      for (let c = 0; c < this.q; c++) for (let k = 0; k < n; k++) x[k] += r[c] * J[c * n + k];
     }
 
     // Slack bounds for the search of the most violated constraint: slack[j] = aⱼ·x was exact when
@@ -195,7 +214,8 @@ export class DualActiveSetQP {
       for (let c = k; c < n; c++) s += this.J0[c * n + k] * d[c]; // J₀ = L⁻ᵀ is upper triangular
       unconstrainedNorm += s * s;
     }
-    unconstrainedNorm = Math.sqrt(unconstrainedNorm);
+    // (and never below the bounds' own scale, which x must reach to meet them)
+    unconstrainedNorm = Math.max(Math.sqrt(unconstrainedNorm), rowNorm > 0 ? lowerNorm / rowNorm : 0);
 
     let converged = false;
     outer: for (;;) {
@@ -207,7 +227,7 @@ export class DualActiveSetQP {
       for (let j = 0; j < m; j++) {
         if (flags[j] || slack[j] - boundSlope * (path - pathAt[j]) >= pSlack) continue;
         const row = j * n;
-        let s = 0;
+        let s = -bound(j);
         for (let k = 0; k < n; k++) s += A[row + k] * x[k];
         slack[j] = s;
         pathAt[j] = path;
@@ -233,11 +253,11 @@ export class DualActiveSetQP {
           }
         }
         // Full (primal) step: the t that makes constraint p hold with equality.
-        let slack = 0;
+        let slack = -bound(p);
         for (let k = 0; k < n; k++) slack += A[p * n + k] * x[k];
         const t2 = zn > 0 ? Math.max(0, -slack / zn) : Infinity;
         if (t1 === Infinity && t2 === Infinity) {
-          // Infeasible — impossible in exact arithmetic (x = 0 satisfies A x ≥ 0), so p's violation
+          // Infeasible — impossible in exact arithmetic (x = 0 satisfies A x ≥ b), so p's violation
           // is rounding against a full or degenerate active set: leave p out of this solve.
           flags[p] = 2;
           continue outer;
@@ -276,7 +296,7 @@ export class DualActiveSetQP {
 
     const q = this.q;
     // n independent homogeneous constraints held with equality leave only x = 0; make it exact.
-    if (q === n) x.fill(0);
+    if (q === n && !lower) x.fill(0);
     const multipliers = new Float64Array(q);
     for (let i = 0; i < q; i++) multipliers[i] = Math.max(0, u[i]);
     return { x, active: act.slice(0, q), multipliers, iterations, converged };
@@ -303,6 +323,16 @@ export class DualActiveSetQP {
       if (c >= q) part += v;
     }
     return part > DEPENDENCE_TOLERANCE * DEPENDENCE_TOLERANCE * all ? part : 0;
+  }
+
+  /** out = R⁻ᵀ b_W, b_W the active constraints' bounds in their order (zero without bounds). */
+  private activeBoundsThroughR(bound: (j: number) => number, out: Float64Array): void {
+    const n = this.n, R = this.R, act = this.act;
+    for (let i = 0; i < this.q; i++) {
+      let s = bound(act[i]);
+      for (let k = 0; k < i; k++) s -= R[i * n + k] * out[k]; // Rᵀ[i][k] = R[k][i], at i·n + k
+      out[i] = s / R[i * n + i];
+    }
   }
 
   /** out = R⁻¹ v for the leading q×q block of R. */
