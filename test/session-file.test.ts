@@ -120,6 +120,14 @@ describe('background and camera', () => {
     expect(Object.keys(JSON.parse(serializeSession(bare)))).not.toContain('background');
   });
 
+  it('the base environment is read with its default strength (1), written back with its unknown fields', () => {
+    const s = parseSession(JSON.stringify({ ...HEAD, environment: { image: 'hdri/studio.hdr', credit: 'Poly Haven' } }), FILE);
+    expect(s.environment).toStrictEqual({ image: 'hdri/studio.hdr', strength: 1, extra: { credit: 'Poly Haven' } });
+    expect(JSON.parse(serializeSession(s)).environment).toStrictEqual({ image: 'hdri/studio.hdr', strength: 1, credit: 'Poly Haven' });
+    expect(parseSession(serializeSession(s), FILE)).toStrictEqual(s);
+    expect(parseSession(JSON.stringify({ ...HEAD, environment: { image: 'a.exr', strength: 0.25 } }), FILE).environment?.strength).toBe(0.25);
+  });
+
   it('the shadow catcher\'s ground is read with its defaults (off, level, at the lowest point), written back with its unknown fields', () => {
     const s = parseSession(JSON.stringify({ ...HEAD, ground: { shadowCatcher: true, pitch: 12.5, note: 'table' } }), FILE);
     expect(s.ground).toStrictEqual({ shadowCatcher: true, height: 0, pitch: 12.5, roll: 0, extra: { note: 'table' } });
@@ -269,6 +277,9 @@ describe('bad fields → SessionError naming the file and field', () => {
     ['camera position of 2', { ...HEAD, camera: { position: [0, 3], target: [0, 0, 0] } }, 'camera.position', /expected 3 numbers, got 2/],
     ['camera fov 0', { ...HEAD, camera: { position: [0, 0, 3], target: [0, 0, 0], fov: 0 } }, 'camera.fov', /from 1 to 150/],
     ['camera fov 180', { ...HEAD, camera: { position: [0, 0, 3], target: [0, 0, 0], fov: 180 } }, 'camera.fov', /from 1 to 150/],
+    ['environment without image', { ...HEAD, environment: { strength: 1 } }, 'environment.image', /missing/],
+    ['environment strength negative', { ...HEAD, environment: { image: 'a.hdr', strength: -1 } }, 'environment.strength', /≥ 0/],
+    ['environment strength a string', { ...HEAD, environment: { image: 'a.hdr', strength: 'full' } }, 'environment.strength', /finite number/],
     ['ground a list', { ...HEAD, ground: [0, 1, 0] }, 'ground', /expected an object/],
     ['ground catcher a string', { ...HEAD, ground: { shadowCatcher: 'yes' } }, 'ground.shadowCatcher', /true or false/],
     ['ground height a string', { ...HEAD, ground: { height: '0.1' } }, 'ground.height', /finite number/],

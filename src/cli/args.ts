@@ -11,7 +11,7 @@ export const MAX_WIDTH = 16384;
 
 export type Command =
   | { command: 'help' }
-  | { command: 'solve'; session: string; out: string; width: number; formats: ImageFormat[]; layouts: EnvironmentLayout[] }
+  | { command: 'solve'; session: string; out: string; width: number | undefined; formats: ImageFormat[]; layouts: EnvironmentLayout[] }
   | { command: 'shade'; session: string; out: string; eye: Vec3 };
 
 const OPTIONS: Record<'solve' | 'shade', readonly string[]> = {
@@ -80,7 +80,7 @@ export function parseArgs(argv: readonly string[]): Command {
   const out = values.get('--out');
   if (out === undefined) throw new CliError(`${command}: missing --out ${command === 'solve' ? 'DIR' : 'FILE.json'}`);
   if (command === 'solve') {
-    const width = values.has('--width') ? parseWidth(values.get('--width')!) : DEFAULT_WIDTH;
+    const width = values.has('--width') ? parseWidth(values.get('--width')!) : undefined; // (default: the base environment's, or DEFAULT_WIDTH)
     // The contract's files (lat-long Radiance HDR) are always written; these add to them.
     const formats = parseList('--format', values.get('--format') ?? 'hdr', IMAGE_FORMATS);
     const layouts = parseList('--layout', values.get('--layout') ?? 'latlong', ENVIRONMENT_LAYOUTS);

@@ -90,6 +90,7 @@ export async function runDesign(input: DesignInput): Promise<DesignResult> {
   }
   progress.done();
   const design = new DiffuseDesign(mesh, transfer, bands, session.material.albedo);
+  design.setBase(input.base);
   asBadInput(input, () => design.setStrokes(visibleStrokes(session.strokes)));
   const hidden = session.strokes.length - visibleStrokes(session.strokes).length;
   if (hidden > 0) note(`${hidden} hidden stroke${hidden > 1 ? 's' : ''} left out of the solve, as the app leaves them out`);

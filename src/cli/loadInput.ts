@@ -10,11 +10,16 @@ import { parseMesh } from '../core/mesh/parseMesh.ts';
 import { MeshError } from '../core/mesh/MeshError.ts';
 import { builtinMesh } from '../core/mesh/builtinMeshes.ts';
 import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
+import { baseEnvironment, type BaseEnvironment } from '../core/environment/BaseEnvironment.ts';
+import { decodeHDRImageFile } from '../core/formats/hdrImageFile.ts';
+import { ImageError } from '../core/formats/ImageError.ts';
 
 export interface DesignInput {
   sessionPath: string;
   session: Session;
   mesh: TriangleMesh;
+  /** The session's `environment`, read (null: none). */
+  base: BaseEnvironment | null;
 }
 
 const BUILTIN_PREFIX = 'builtin:';
@@ -64,5 +69,20 @@ export async function loadDesignInput(sessionPath: string): Promise<DesignInput>
     mesh = await parseMesh(meshBytes, meshPath, async (uri) => new Uint8Array(await readFile(resolve(meshDir, uri))));
   }
   checkSessionAgainstMesh(session, mesh, sessionPath);
-  return { sessionPath, session, mesh };
+  return { sessionPath, session, mesh, base: await loadBase(session, sessionPath) };
+}
+
+/** The session's base environment (relative to the session file, as the mesh is), checked. */
+async function loadBase(session: Session, sessionPath: string): Promise<BaseEnvironment | null> {
+  const settings = session.environment;
+  if (!settings) return null;
+  const path = isAbsolute(settings.image) ? settings.image : join(dirname(sessionPath), settings.image);
+  const what = `${sessionPath}: environment.image "${path}"`;
+  const bytes = await readInputFile(path, what);
+  try {
+    return baseEnvironment(decodeHDRImageFile(bytes, path), settings.strength, path);
+  } catch (err) {
+    if (err instanceof ImageError) throw new CliError(`${sessionPath}: environment.image: ${err.message}`);
+    throw err;
+  }
 }

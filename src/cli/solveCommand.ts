@@ -6,6 +6,8 @@
 // SH of the environment's whole diffuse light (the SH part plus the lights' projection, when
 // coupled), so radiance.json is the shading under it. --format and --layout add the same images as
 // OpenEXR and as cube layouts; the host files (SH snippets, Blender world) come with every solve.
+// Over a base environment the images are at the base's width (unless --width says otherwise), the
+// base's own map in them (environmentImages.ts), and correction.exr holds the correction alone.
 
 import { join } from 'node:path';
 import { deflateSync } from 'node:zlib';
@@ -17,14 +19,23 @@ import { loadDesignInput } from './loadInput.ts';
 import { checkSupported, runDesign } from './designPipeline.ts';
 import { ensureDirectory, jsonText, writeOutputFile } from './writeOutput.ts';
 import { note } from './progress.ts';
+import { DEFAULT_WIDTH } from './args.ts';
+import { baseLighting } from '../core/design/DiffuseDesign.ts';
+import { rotateLighting } from '../core/design/lightingRotation.ts';
+import type { DesignLighting } from '../core/design/DesignLighting.ts';
+import type { Quaternion } from '../core/math/geometry.ts';
+import { isIdentityQuaternion } from '../core/rotation/quaternion.ts';
 
 export interface SolveOptions {
-  width: number;
+  /** Lat-long width; default the base environment's, or DEFAULT_WIDTH. */
+  width?: number;
   /** Image formats, "hdr" first (the contract's files). */
   formats: readonly ImageFormat[];
   /** Layouts, "latlong" first. */
   layouts: readonly EnvironmentLayout[];
 }
+
+const turned = (lighting: DesignLighting, rotation: Quaternion) => (isIdentityQuaternion(rotation) ? lighting : rotateLighting(lighting, rotation));
 
 export async function solveCommand(sessionPath: string, outDir: string, options: SolveOptions): Promise<void> {
   const input = await loadDesignInput(sessionPath);
@@ -33,12 +44,19 @@ export async function solveCommand(sessionPath: string, outDir: string, options:
   const { lighting, radiance, shPart, specular, coupled } = await runDesign(input);
   await writeOutputFile(join(outDir, 'lighting.json'), jsonText(lightingFile(lighting)));
   await writeOutputFile(join(outDir, 'radiance.json'), jsonText(radianceFile(radiance)));
-  const parts = { sh: shPart, specular: { cube: specular.cube, rotation: specular.rotation } };
+  const { base } = input, rotation = specular.rotation;
+  const parts = {
+    sh: shPart,
+    specular: { cube: specular.cube, rotation },
+    base: base ? { image: base.image, sh: turned(baseLighting(base, shPart.bands), rotation).coefficients, rotation } : null,
+  };
+  const width = options.width ?? base?.image.width ?? DEFAULT_WIDTH;
   const written: string[] = [];
   let clamped = 0;
   for (const layout of options.layouts) {
-    for (const { name, image } of environmentImages(parts, layout, { width: options.width })) {
-      for (const format of options.formats) {
+    for (const { name, part, image } of environmentImages(parts, layout, { width })) {
+      // (the correction darkens where it is negative, which only a float file keeps)
+      for (const format of part === 'correction' ? ['exr' as const] : options.formats) {
         if (format === 'exr-half') clamped += halfOverflowCount(image);
         const file = imageFileName(name, format);
         await writeOutputFile(join(outDir, file), encodeImage(image, format, (d) => deflateSync(d)));
@@ -50,6 +68,6 @@ export async function solveCommand(sessionPath: string, outDir: string, options:
     await writeOutputFile(join(outDir, name), text);
     written.push(name);
   }
-  note(`wrote lighting.json (${lighting.bands} bands), radiance.json and ${written.length} files (${written.slice(0, 3).join(', ')}, …; lat-long ${options.width} × ${options.width / 2}) to ${outDir}`);
+  note(`wrote lighting.json (${lighting.bands} bands), radiance.json and ${written.length} files (${written.slice(0, 3).join(', ')}, …; lat-long ${width} × ${width / 2}) to ${outDir}`);
   if (clamped > 0) note(`note: ${clamped} channel values above 65504 are clamped in the half-float EXR files (the float EXR and HDR files keep them)`);
 }

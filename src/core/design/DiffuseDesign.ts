@@ -5,6 +5,9 @@
 // Frames (docs/contract.md): the solve finds C, the lighting in the design's own frame; what is shown
 // and exported is the session rotation applied to it, R(q) C. A stroke painted while the rotation
 // was q_s saw R(q_s) C, so its rows constrain T · M(q_s) C, i.e. the row (M(q_s))ᵀ T.
+//
+// With a base environment (BaseEnvironment.ts) C = C₀ + Δ: the solve is for the correction Δ,
+// on targets less the base's own shading, darkening no direction below zero light.
 
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
 import type { SolverSettings, Stroke } from '../formats/Session.ts';
@@ -19,6 +22,7 @@ import { isIdentityQuaternion } from '../rotation/quaternion.ts';
 import { rotateLighting } from './lightingRotation.ts';
 import { shRotationMatrix, rotateSHVectorTransposed } from '../rotation/shRotation.ts';
 import { grewAlongPath } from '../strokes/strokeChanges.ts';
+import type { BaseEnvironment } from '../environment/BaseEnvironment.ts';
 
 export class DiffuseDesign {
   private strokes: Stroke[] = [];
@@ -36,6 +40,7 @@ export class DiffuseDesign {
   private frames: (Float64Array | null)[] = [];
   private rotatedRow: Float64Array;
   private albedo: Vec3;
+  private base_: BaseEnvironment | null = null;
 
   constructor(
     readonly mesh: TriangleMesh,
@@ -116,6 +121,15 @@ export class DiffuseDesign {
     return this.equations;
   }
 
+  /** The base light the strokes correct (null: they paint from nothing). */
+  get base(): BaseEnvironment | null {
+    return this.base_;
+  }
+
+  setBase(base: BaseEnvironment | null): void {
+    this.base_ = base;
+  }
+
   get surfaceAlbedo(): Vec3 {
     return [...this.albedo];
   }
@@ -125,8 +139,18 @@ export class DiffuseDesign {
     const bands = Math.min(settings.bands, this.transferBands);
     if (bands !== this.bands) this.resize(bands);
     let lighting: DesignLighting;
+    const base = this.base_;
     if (this.equations.rows === 0) {
-      lighting = defaultLighting();
+      lighting = base ? baseLighting(base, bands) : defaultLighting();
+    } else if (base) {
+      const result = this.solver.solve(this.equations.shiftedBy(base.sh), {
+        maxBands: bands,
+        nonNegative: settings.nonNegative,
+        adaptive: settings.adaptive,
+        darkening: base.darkening,
+      });
+      lighting = baseLighting(base, bands);
+      for (let k = 0; k < result.coefficients.length; k++) lighting.coefficients[k] += result.coefficients[k];
     } else {
       const result = this.solver.solve(this.equations, {
         maxBands: bands,
@@ -174,4 +198,9 @@ export class DiffuseDesign {
     if (sign > 0) this.equations.add(row, offset, r, g, b);
     else this.equations.remove(row, offset, r, g, b);
   }
+}
+
+/** The base's SH light at `bands` bands (its first bands² coefficients). */
+export function baseLighting(base: BaseEnvironment, bands: number): DesignLighting {
+  return { bands, coefficients: base.sh.slice(0, 3 * bands * bands) };
 }

@@ -26,6 +26,12 @@
 //
 // With no diffuse paint the SH part is the default light, held (as the uncoupled solve shows it):
 // the lights then make the highlights over it.
+//
+// Over a base environment (BaseEnvironment.ts) c is the SH correction Δ to the base's projection
+// C₀: the diffuse equations are those of Δ (NormalEquations.shiftedBy), Δ may darken each
+// constraint direction down to the base's least value there, and with no diffuse paint Δ = 0.
+// The highlights see the base through its SH projection (the lobe's view of C₀ + Δ: the base's
+// detail beyond 8 bands is not in them yet). The SH part returned is C₀ + Δ.
 
 import type { SolverSettings } from '../formats/Session.ts';
 import type { Quaternion } from '../math/geometry.ts';
@@ -87,6 +93,10 @@ interface Problem {
   albedo: readonly number[];
   ks: readonly number[];
   settings: SolverSettings;
+  /** How far each constraint direction may go below zero (BaseEnvironment.darkening); none without a base. */
+  darkening: Float64Array | undefined;
+  /** The base's SH light C₀ (design frame, ≥ n coefficients), which c corrects; null without a base. */
+  baseSH: Float64Array | null;
 }
 
 /** The lights as the design last solved them: its units' system, intensities and SH projections. */
@@ -109,12 +119,13 @@ export class CoupledSolver {
   solve(diffuse: DiffuseDesign, specular: SpecularDesign, material: SpecularMaterial, settings: SolverSettings, rotation: Quaternion, options: CoupledSolveOptions = {}): CoupledLighting {
     const live = options.live === true;
     const warm = live || (options.warmStart ?? true);
-    const ne = diffuse.normalEquations(settings);
+    const base = diffuse.base;
+    const ne = base ? diffuse.normalEquations(settings).shiftedBy(base.sh) : diffuse.normalEquations(settings);
     const n = ne.n, bands = Math.round(Math.sqrt(n));
-    const problem: Problem = { ne, n, bands, factors: lobeBandFactors(lobeKernel(material), bands), albedo: diffuse.surfaceAlbedo, ks: material.specular, settings };
+    const problem: Problem = { ne, n, bands, factors: lobeBandFactors(lobeKernel(material), bands), albedo: diffuse.surfaceAlbedo, ks: material.specular, settings, darkening: base?.darkening, baseSH: base?.sh ?? null };
     const fixedSH = ne.rows === 0;
     let c = warm && this.sh?.length === 3 * n ? this.sh : null;
-    if (fixedSH || !c) c = fixedSH ? padded(defaultLighting(), n) : new Float64Array(3 * n);
+    if (fixedSH || !c) c = fixedSH && !base ? padded(defaultLighting(), n) : new Float64Array(3 * n);
     if (!warm) for (const s of this.shSolvers) s.reset();
 
     // A factor F Fᵀ = H_d of the diffuse rows, for their low-rank term in the lights' problem.
@@ -151,12 +162,13 @@ export class CoupledSolver {
     this.sh = c;
 
     const shPart: DesignLighting = { bands, coefficients: c.slice() };
+    if (base) for (let k = 0; k < 3 * n; k++) shPart.coefficients[k] += base.sh[k];
     const total = lightsProjection(lights, n);
-    for (let k = 0; k < 3 * n; k++) total[k] += c[k];
+    for (let k = 0; k < 3 * n; k++) total[k] += shPart.coefficients[k];
     const turn = (l: DesignLighting) => (isIdentityQuaternion(rotation) ? l : rotateLighting(l, rotation));
     // The highlight sees the SH part too: its lobe view, K̂ₗ cᵢ, rides with the lights (design frame).
     const glossy = new Float64Array(3 * n);
-    for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) for (let ch = 0; ch < 3; ch++) glossy[3 * i + ch] = problem.factors[l] * c[3 * i + ch];
+    for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) for (let ch = 0; ch < 3; ch++) glossy[3 * i + ch] = problem.factors[l] * shPart.coefficients[3 * i + ch];
     const specularLighting: SpecularLighting = { ...lighting!, glossy: { bands, coefficients: glossy } };
     return { sh: turn(shPart), diffuse: turn({ bands, coefficients: total }), specular: specularLighting, rounds, converged, objective };
   }
@@ -171,7 +183,8 @@ export class CoupledSolver {
   private coupling(problem: Problem, cells: SpecularCells, projections: Float64Array, c: Float64Array, F: Float64Array | null): SpecularCoupling {
     const { ne, n, bands, factors, albedo, ks } = problem, count = cells.count;
     const given = new Float64Array(3 * count);
-    lobeViewOfSH(factors, c, bands, cells.directions, count, given);
+    const seen = withBase(problem, c);
+    lobeViewOfSH(factors, seen, bands, cells.directions, count, given);
     const gram: SpecularCoupling['gram'] = [null, null, null];
     if (F) {
       for (let ch = 0; ch < 3; ch++) {
@@ -200,7 +213,7 @@ export class CoupledSolver {
     }
     return {
       given,
-      givenAt: (directions, points, out) => lobeViewOfSH(factors, c, bands, directions, points, out),
+      givenAt: (directions, points, out) => lobeViewOfSH(factors, seen, bands, directions, points, out),
       gram,
     };
   }
@@ -211,6 +224,7 @@ export class CoupledSolver {
     const rows = unitRows(system, problem.factors, problem.bands, n);
     const used = bandsToUse(problem, rows, count);
     const lightsSH = lightsProjection(lights, n);
+    const baseSeen = seenOfBase(problem, rows, count);
     const c = new Float64Array(3 * n);
     for (let ch = 0; ch < 3; ch++) {
       const a2 = albedo[ch] * albedo[ch], k2 = ks[ch] * ks[ch];
@@ -222,11 +236,11 @@ export class CoupledSolver {
         let v = ne.rhs[ch * n + i];
         for (let j = 0; j < n; j++) v -= ne.H[i * n + j] * lightsSH[3 * j + ch];
         let u = 0;
-        for (let p = 0; p < count; p++) u += rows[p * n + i] * (system.targets[3 * p + ch] - system.lit[3 * p + ch]);
+        for (let p = 0; p < count; p++) u += rows[p * n + i] * (system.targets[3 * p + ch] - system.lit[3 * p + ch] - baseSeen[3 * p + ch]);
         channel.rhs[ch * n + i] = a2 * v + k2 * u;
       }
       channel.rows = ne.rows + count;
-      const result = this.shSolvers[ch].solve(channel, { maxBands: used, nonNegative: settings.nonNegative, adaptive: false });
+      const result = this.shSolvers[ch].solve(channel, { maxBands: used, nonNegative: settings.nonNegative, adaptive: false, darkening: problem.darkening });
       for (let i = 0; i < used * used; i++) c[3 * i + ch] = result.coefficients[3 * i + ch];
     }
     return c;
@@ -282,6 +296,7 @@ export class CoupledSolver {
     }
     const { A: directions, m } = constraintMatrix(used);
     const c = new Float64Array(3 * n), w = new Float64Array(3 * count);
+    const baseSeen = seenOfBase(problem, G, count);
     for (let ch = 0; ch < 3; ch++) {
       const a2 = albedo[ch] * albedo[ch], k2 = ks[ch] * ks[ch];
       const kw = ks[ch] > 0 ? k : 0, N = nc + kw; // no highlight in this channel: no lights in it either
@@ -290,17 +305,17 @@ export class CoupledSolver {
         for (let j = 0; j < nc; j++) H[i * N + j] = a2 * ne.H[i * n + j] + k2 * GtG[i * nc + j];
         for (let j = 0; j < kw; j++) H[i * N + nc + j] = H[(nc + j) * N + i] = a2 * HdPt[i * k + j] + k2 * GtA[i * k + j];
         let gb = 0;
-        for (let q = 0; q < count; q++) gb += G[q * n + i] * system.targets[3 * q + ch];
+        for (let q = 0; q < count; q++) gb += G[q * n + i] * (system.targets[3 * q + ch] - baseSeen[3 * q + ch]);
         g[i] = a2 * ne.rhs[ch * n + i] + k2 * gb;
       }
       for (let j = 0; j < kw; j++) {
         for (let l = 0; l < kw; l++) H[(nc + j) * N + nc + l] = a2 * PHdPt[j * k + l] + k2 * (AtA[j * k + l] + spread.entry(lit[j], lit[l]));
         let pr = 0, ab = 0;
         for (let i = 0; i < n; i++) pr += projections[lit[j] * n + i] * ne.rhs[ch * n + i];
-        for (let q = 0; q < count; q++) ab += columns[j][q] * system.targets[3 * q + ch];
+        for (let q = 0; q < count; q++) ab += columns[j][q] * (system.targets[3 * q + ch] - baseSeen[3 * q + ch]);
         g[nc + j] = a2 * pr + k2 * ab;
       }
-      const x = solveNonNegativeQP(H, g, N, directions, m, nc);
+      const x = solveNonNegativeQP(H, g, N, directions, m, nc, problem.darkening?.subarray(ch * m, (ch + 1) * m));
       for (let i = 0; i < nc; i++) c[3 * i + ch] = x[i];
       for (let j = 0; j < kw; j++) w[3 * lit[j] + ch] = x[nc + j];
     }
@@ -312,7 +327,7 @@ export class CoupledSolver {
   private objective(problem: Problem, c: Float64Array, lights: LightState): number {
     const { ne, n, albedo, ks } = problem, { system } = lights, count = system.count;
     const given = new Float64Array(3 * count);
-    lobeViewOfSH(problem.factors, c, problem.bands, system.directions, count, given);
+    lobeViewOfSH(problem.factors, withBase(problem, c), problem.bands, system.directions, count, given);
     const x = lightsProjection(lights, n);
     for (let k = 0; k < 3 * n; k++) x[k] += c[k];
     let total = 0;
@@ -337,6 +352,25 @@ export class CoupledSolver {
     }
     return total;
   }
+}
+
+/** c + C₀ (the SH light the highlights see), or c itself without a base. */
+function withBase(problem: Problem, c: Float64Array): Float64Array {
+  const { baseSH, n } = problem;
+  if (!baseSH) return c;
+  const out = c.slice();
+  for (let k = 0; k < 3 * n; k++) out[k] += baseSH[k];
+  return out;
+}
+
+/** Per unit and channel, row_p · C₀: the unit's highlight from the base (× √W_p, as its rows), zero without a base. */
+function seenOfBase(problem: Problem, rows: Float64Array, count: number): Float64Array {
+  const { baseSH, n } = problem, out = new Float64Array(3 * count);
+  if (!baseSH) return out;
+  for (let p = 0; p < count; p++) {
+    for (let i = 0; i < n; i++) for (let ch = 0; ch < 3; ch++) out[3 * p + ch] += rows[p * n + i] * baseSH[3 * i + ch];
+  }
+  return out;
 }
 
 /** The lights' SH projection Σ_p P_p w_p, coefficient-major RGB at n coefficients. */
@@ -375,11 +409,12 @@ function restrict(rows: Float64Array, count: number, n: number, width: number): 
 }
 
 /**
- * min ½xᵀHx − gᵀx subject to L_SH ≥ 0 on the constraint directions (`directions`, m × nc, on the
- * first nc variables) and the rest ≥ 0, by the dual active-set QP on the problem scaled as
- * LightingSolver scales its own (H by its mean diagonal, a ridge of RIDGE, g by its largest entry).
+ * min ½xᵀHx − gᵀx subject to L_SH ≥ −darkening on the constraint directions (`directions`, m × nc,
+ * on the first nc variables; darkening 0 when absent) and the rest ≥ 0, by the dual active-set QP
+ * on the problem scaled as LightingSolver scales its own (H by its mean diagonal, a ridge of
+ * RIDGE, g by its largest entry).
  */
-function solveNonNegativeQP(H: Float64Array, g: Float64Array, N: number, directions: Float64Array, m: number, nc: number): Float64Array {
+function solveNonNegativeQP(H: Float64Array, g: Float64Array, N: number, directions: Float64Array, m: number, nc: number, darkening?: Float64Array): Float64Array {
   let trace = 0, gMax = 0;
   for (let i = 0; i < N; i++) { trace += H[i * N + i]; gMax = Math.max(gMax, Math.abs(g[i])); }
   const x = new Float64Array(N);
@@ -394,9 +429,14 @@ function solveNonNegativeQP(H: Float64Array, g: Float64Array, N: number, directi
   const C = new Float64Array((m + N - nc) * N);
   for (let j = 0; j < m; j++) for (let i = 0; i < nc; i++) C[j * N + i] = directions[j * nc + i];
   for (let j = nc; j < N; j++) C[(m + j - nc) * N + j] = 1;
+  let lower: Float64Array | undefined;
+  if (darkening) {
+    lower = new Float64Array(m + N - nc); // (the lights' rows stay at w ≥ 0)
+    for (let j = 0; j < m; j++) lower[j] = -darkening[j] * (scaleH / gMax);
+  }
   const qp = new DualActiveSetQP(N);
   qp.setHessian(Hs);
-  const result = qp.solve(gs, C, m + N - nc);
+  const result = qp.solve(gs, C, m + N - nc, { lower });
   for (let i = 0; i < N; i++) x[i] = result.x[i] * (gMax / scaleH);
   for (let i = nc; i < N; i++) x[i] = Math.max(0, x[i]);
   return x;

@@ -9,19 +9,26 @@
 // The SH part is point-sampled at the lat-long pixel or cube texel centres; the cube part is the
 // solved cube (lat-long: cubeLatLong.ts's bilinear lookup; cube layouts: the cube itself, resampled
 // only when the session rotates it).
+//
+// Over a captured base environment (BaseEnvironment.ts) the base's own map stands in for its SH
+// projection: environment = base + Δ + lights, Δ the SH correction (the SH part less the base's
+// projection, exactly zero where nothing was painted, so an unpainted design exports the base
+// pixel for pixel at its own resolution); "diffuse" is base + Δ, clamped at zero where Δ darkens
+// a little past what the base holds between the solve's constraint directions, and "correction"
+// is Δ + lights alone (negative where it darkens: a float format's part).
 
 import type { Quaternion } from '../math/geometry.ts';
 import { evalSH, shCount } from '../sh/basis.ts';
-import { shToLatLong } from '../sh/latlong.ts';
+import { latLongDirection, shToLatLong } from '../sh/latlong.ts';
 import { createCubeMap, cubeTexelDirections, type CubeMap } from '../specular/CubeMap.ts';
-import { cubeToLatLong } from '../specular/cubeLatLong.ts';
+import { cubeToLatLong, sampleLatLong } from '../specular/cubeLatLong.ts';
 import { cubeFaceImages, cubeToVerticalCross, rotateCube, type RGBImage } from '../specular/cubeLayouts.ts';
-import { isIdentityQuaternion } from '../rotation/quaternion.ts';
+import { isIdentityQuaternion, rotateVector } from '../rotation/quaternion.ts';
 
 export type EnvironmentLayout = 'latlong' | 'cross' | 'faces';
 export const ENVIRONMENT_LAYOUTS: readonly EnvironmentLayout[] = ['latlong', 'cross', 'faces'];
 
-export type EnvironmentPart = 'environment' | 'diffuse' | 'specular';
+export type EnvironmentPart = 'environment' | 'diffuse' | 'specular' | 'correction';
 
 /** The designed light in two parts, as the solve leaves it. */
 export interface EnvironmentParts {
@@ -29,6 +36,11 @@ export interface EnvironmentParts {
   sh: { bands: number; coefficients: ArrayLike<number> };
   /** The cube lights in the design frame and the session rotation that turns them into the world; null: none. */
   specular: { cube: CubeMap; rotation: Quaternion } | null;
+  /**
+   * A captured base light: its lat-long map in the design frame, the session rotation, and its SH
+   * projection in the world frame as `sh` holds it (at least sh.bands² coefficients). Absent: none.
+   */
+  base?: { image: RGBImage; sh: ArrayLike<number>; rotation: Quaternion } | null;
 }
 
 /** An image of one part in one layout; `name` has no extension (environment, diffuse-cross, specular-px, …). */
@@ -74,37 +86,81 @@ function sum(a: Float32Array, b: Float32Array): Float32Array {
   return out;
 }
 
+/** a + b clamped at zero. */
+function clampedSum(a: ArrayLike<number>, b: Float32Array): Float32Array {
+  const out = new Float32Array(b.length);
+  for (let k = 0; k < b.length; k++) out[k] = Math.max(0, a[k] + b[k]);
+  return out;
+}
+
+/** The SH correction Δ = sh − base.sh (coefficient-major RGB at sh's bands). */
+function correctionCoefficients(sh: EnvironmentParts['sh'], base: NonNullable<EnvironmentParts['base']>): Float64Array {
+  const n = shCount(sh.bands), out = new Float64Array(3 * n);
+  for (let k = 0; k < 3 * n; k++) out[k] = sh.coefficients[k] - base.sh[k];
+  return out;
+}
+
+/** The base map along each direction (3 per texel), turned by its rotation: ω reads the map at R⁻¹ω (bilinear). */
+function baseAlong(base: NonNullable<EnvironmentParts['base']>, directions: Float64Array): Float32Array {
+  const { image, rotation } = base, count = directions.length / 3;
+  const out = new Float32Array(3 * count), d = new Float64Array(3), value = new Float64Array(3);
+  const turn = !isIdentityQuaternion(rotation);
+  for (let t = 0; t < count; t++) {
+    if (turn) rotateVector(rotation, directions[3 * t], directions[3 * t + 1], directions[3 * t + 2], d, true);
+    else d.set(directions.subarray(3 * t, 3 * t + 3));
+    sampleLatLong(image.data, image.width, image.height, d[0], d[1], d[2], value);
+    out[3 * t] = value[0]; out[3 * t + 1] = value[1]; out[3 * t + 2] = value[2];
+  }
+  return out;
+}
+
+/** The base map as a W × W/2 lat-long: the map itself at its own width and no rotation, else resampled. */
+function baseLatLong(base: NonNullable<EnvironmentParts['base']>, width: number): ArrayLike<number> {
+  const { image, rotation } = base;
+  if (width === image.width && isIdentityQuaternion(rotation)) return image.data;
+  const height = width / 2, directions = new Float64Array(3 * width * height), d = new Float64Array(3);
+  for (let j = 0; j < height; j++) for (let i = 0; i < width; i++) { latLongDirection(i, j, width, height, d); directions.set(d, 3 * (j * width + i)); }
+  return baseAlong(base, directions);
+}
+
 /**
  * The environment, diffuse and specular images of `layout` (faces: six each, px … nz); with
  * `only`, that part's images alone (and only what they need is computed).
  */
 export function environmentImages(parts: EnvironmentParts, layout: EnvironmentLayout, sizes: EnvironmentImageSizes, only?: EnvironmentPart): EnvironmentImage[] {
   const { sh, specular } = parts;
+  const base = parts.base ?? null;
   const named = (part: EnvironmentPart, suffix: string, image: RGBImage): EnvironmentImage =>
     ({ name: `${part}${suffix}`, part, image });
   const wanted = (part: EnvironmentPart) => only === undefined || only === part;
   const needsSH = only !== 'specular', needsLights = only !== 'diffuse';
+  const shCoefficients = base ? correctionCoefficients(sh, base) : sh.coefficients;
+  const wantsCorrection = base !== null && wanted('correction');
   if (layout === 'latlong') {
     const { width } = sizes;
     const height = width / 2;
-    const diffuse = needsSH ? shToLatLong(sh.coefficients, sh.bands, width) : new Float32Array(3 * width * height);
+    const shPart = needsSH ? shToLatLong(shCoefficients, sh.bands, width) : new Float32Array(3 * width * height);
+    const diffuse = base && needsSH && only !== 'correction' ? clampedSum(baseLatLong(base, width), shPart) : shPart;
     const lights = specular && needsLights ? cubeToLatLong(specular.cube, width, specular.rotation) : new Float32Array(diffuse.length);
     const image = (data: Float32Array): RGBImage => ({ width, height, data });
     const images: EnvironmentImage[] = [];
     if (wanted('environment')) images.push(named('environment', '', image(sum(diffuse, lights))));
     if (wanted('diffuse')) images.push(named('diffuse', '', image(diffuse)));
     if (wanted('specular')) images.push(named('specular', '', image(lights)));
+    if (wantsCorrection) images.push(named('correction', '', image(sum(shPart, lights))));
     return images;
   }
   const size = specular ? specular.cube.size : sizes.faceSize ?? BARE_FACE_SIZE;
   if (!Number.isInteger(size) || size < 1) throw new RangeError(`export: cube face size must be a whole number ≥ 1, got ${size}`);
-  const diffuse = needsSH ? shToCube(sh.coefficients, sh.bands, size) : createCubeMap(size);
+  const shPart = needsSH ? shToCube(shCoefficients, sh.bands, size) : createCubeMap(size);
+  const diffuse = base && needsSH && only !== 'correction' ? { size, data: clampedSum(baseAlong(base, cubeTexelDirections(size)), shPart.data) } : shPart;
   const lights = !specular || !needsLights ? createCubeMap(size)
     : isIdentityQuaternion(specular.rotation) ? specular.cube : rotateCube(specular.cube, specular.rotation);
   const cubes: [EnvironmentPart, CubeMap][] = [];
   if (wanted('environment')) cubes.push(['environment', { size, data: sum(diffuse.data, lights.data) }]);
   if (wanted('diffuse')) cubes.push(['diffuse', diffuse]);
   if (wanted('specular')) cubes.push(['specular', lights]);
+  if (wantsCorrection) cubes.push(['correction', { size, data: sum(shPart.data, lights.data) }]);
   if (layout === 'cross') return cubes.map(([part, cube]) => named(part, '-cross', cubeToVerticalCross(cube)));
   if (layout === 'faces') return cubes.flatMap(([part, cube]) => cubeFaceImages(cube, 'three').map(({ name, image }) => named(part, `-${name}`, image)));
   throw new RangeError(`export: layout must be one of ${ENVIRONMENT_LAYOUTS.join(', ')}, got ${String(layout)}`);

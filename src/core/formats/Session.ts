@@ -64,6 +64,15 @@ export interface Background {
   extra?: Record<string, unknown>;
 }
 
+/** A captured environment that is the design's base lighting (docs/contract.md `environment`). */
+export interface EnvironmentSettings {
+  /** Path relative to the session file: a lat-long Radiance HDR or OpenEXR. */
+  image: string;
+  /** The map's radiance × strength is the base light (≥ 0, default 1). */
+  strength: number;
+  extra?: Record<string, unknown>;
+}
+
 /** The view the app opens in (docs/contract.md `camera`). */
 export interface CameraSettings {
   position: Vec3;
@@ -100,6 +109,7 @@ export interface Session {
   solver: SolverSettings;
   rotation: Quaternion;
   strokes: Stroke[];
+  environment?: EnvironmentSettings;
   background?: Background;
   camera?: CameraSettings;
   ground?: GroundSettings;

@@ -5,7 +5,7 @@
 // Errors are SessionErrors naming the file and the field path, e.g.
 //   "s.ibsession.json: strokes[0].color: expected 3 numbers, got 2".
 
-import { defaultSession, DEFAULT_FOV, SESSION_FORMAT, SESSION_VERSION, type Background, type CameraSettings, type GroundSettings, MAX_GROUND_TILT, type Material, type Session, type SolverSettings, type Stroke, type TransferSettings } from './Session.ts';
+import { defaultSession, DEFAULT_FOV, SESSION_FORMAT, SESSION_VERSION, type Background, type CameraSettings, type EnvironmentSettings, type GroundSettings, MAX_GROUND_TILT, type Material, type Session, type SolverSettings, type Stroke, type TransferSettings } from './Session.ts';
 import type { Quaternion, SurfacePoint, Vec3 } from '../math/geometry.ts';
 import { SessionError } from './SessionError.ts';
 import { MAX_SH_BANDS } from '../sh/basis.ts';
@@ -18,7 +18,8 @@ type JsonObject = Record<string, unknown>;
 /** A path point may carry unknown fields too; they are kept like everywhere else. */
 export type SurfacePointWithExtra = SurfacePoint & { extra?: Record<string, unknown> };
 
-const TOP_KEYS = ['format', 'version', 'mesh', 'material', 'transfer', 'solver', 'rotation', 'strokes', 'background', 'camera', 'ground'];
+const TOP_KEYS = ['format', 'version', 'mesh', 'material', 'transfer', 'solver', 'rotation', 'strokes', 'environment', 'background', 'camera', 'ground'];
+const ENVIRONMENT_KEYS = ['image', 'strength'];
 const GROUND_KEYS = ['shadowCatcher', 'height', 'pitch', 'roll'];
 const BACKGROUND_KEYS = ['image', 'exposure'];
 const CAMERA_KEYS = ['position', 'target', 'fov'];
@@ -173,6 +174,20 @@ function parseSolver(r: FieldReader, value: unknown, defaults: SolverSettings): 
   return solver;
 }
 
+function parseEnvironment(r: FieldReader, value: unknown): EnvironmentSettings | undefined {
+  if (value === undefined) return undefined;
+  const obj = r.object(value, 'environment');
+  if (obj.image === undefined) r.fail('environment.image', 'missing (the lat-long HDR or EXR map\'s path, relative to the session)');
+  const environment: EnvironmentSettings = {
+    image: r.string(obj.image, 'environment.image'),
+    strength: obj.strength === undefined ? 1 : r.number(obj.strength, 'environment.strength'),
+  };
+  if (environment.strength < 0) r.fail('environment.strength', `expected a number ≥ 0, got ${environment.strength}`);
+  const extra = r.extra(obj, ENVIRONMENT_KEYS);
+  if (extra) environment.extra = extra;
+  return environment;
+}
+
 function parseBackground(r: FieldReader, value: unknown): Background | undefined {
   if (value === undefined) return undefined;
   const obj = r.object(value, 'background');
@@ -321,6 +336,8 @@ export function parseSession(text: string, fileName: string): Session {
       session.strokes.push(stroke);
     });
   }
+  const environment = parseEnvironment(r, top.environment);
+  if (environment) session.environment = environment;
   const background = parseBackground(r, top.background);
   if (background) session.background = background;
   const camera = parseCamera(r, top.camera);
@@ -363,6 +380,7 @@ export function serializeSession(session: Session): string {
     solver: withExtra({ bands: v.bands, nonNegative: v.nonNegative, adaptive: v.adaptive, ...(v.coupled === false ? { coupled: false } : {}) }, v.extra),
     rotation: session.rotation,
     strokes: session.strokes.map(strokeJson),
+    ...(session.environment ? { environment: withExtra({ image: session.environment.image, strength: session.environment.strength }, session.environment.extra) } : {}),
     ...(session.background ? { background: withExtra({ image: session.background.image, exposure: session.background.exposure }, session.background.extra) } : {}),
     ...(session.camera ? { camera: withExtra({ position: session.camera.position, target: session.camera.target, fov: session.camera.fov }, session.camera.extra) } : {}),
     ...(session.ground ? { ground: withExtra({ shadowCatcher: session.ground.shadowCatcher, height: session.ground.height, pitch: session.ground.pitch, roll: session.ground.roll }, session.ground.extra) } : {}),

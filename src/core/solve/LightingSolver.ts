@@ -32,6 +32,12 @@ export interface SolveOptions {
   nonNegative: boolean;
   /** Adapt the band count to the rank of the painted data (else use maxBands). */
   adaptive: boolean;
+  /**
+   * With nonNegative: how far below zero the light may go at each constraint direction, per
+   * channel (3·m values, channel-major, each ≥ 0; m = NON_NEGATIVITY_DIRECTION_COUNT): a correction
+   * to a base light may take away what the base has there (BaseEnvironment.ts). Default 0.
+   */
+  darkening?: Float64Array;
 }
 
 export interface SolveResult {
@@ -57,7 +63,7 @@ export class LightingSolver {
 
   /** Solves all three channels; warm-starts from the previous call's active sets when n and bands agree. */
   solve(ne: NormalEquations, options: SolveOptions): SolveResult {
-    const { maxBands, nonNegative, adaptive } = options;
+    const { maxBands, nonNegative, adaptive, darkening } = options;
     if (!Number.isInteger(maxBands) || maxBands < 1 || maxBands > MAX_SH_BANDS) {
       throw new RangeError(`solve: maxBands must be an integer 1…${MAX_SH_BANDS}, got ${maxBands}`);
     }
@@ -108,6 +114,8 @@ export class LightingSolver {
       if (!choleskyFactor(Hs, k, L)) throw new Error('solve: regularised normal matrix is not positive definite');
     }
     const constraints = nonNegative ? constraintMatrix(bands) : undefined;
+    if (darkening && constraints && darkening.length !== 3 * constraints.m) throw new RangeError(`solve: darkening needs ${3 * constraints.m} values, got ${darkening.length}`);
+    const lower = darkening && constraints ? new Float64Array(constraints.m) : undefined;
 
     for (let c = 0; c < 3; c++) {
       let scaleG = 0;
@@ -115,11 +123,13 @@ export class LightingSolver {
       if (scaleG === 0) { this.warmActive[c] = undefined; continue; }
       for (let i = 0; i < k; i++) g[i] = rhs[c * n + i] / scaleG;
       if (qp && constraints) {
-        const result = qp.solve(g, constraints.A, constraints.m, { warmStart: this.warmActive[c], rowNorm: constraints.rowNorm });
+        // (x is the answer × scaleH / scaleG: so are its bounds)
+        if (lower) for (let j = 0; j < constraints.m; j++) lower[j] = -Math.max(0, darkening![c * constraints.m + j]) * (scaleH / scaleG);
+        const result = qp.solve(g, constraints.A, constraints.m, { warmStart: this.warmActive[c], rowNorm: constraints.rowNorm, lower });
         iterations += result.iterations;
         this.warmActive[c] = result.active;
         x.set(result.x);
-        if (!result.converged) liftToFeasible(x, constraints.A, constraints.m, k);
+        if (!result.converged) liftToFeasible(x, constraints.A, constraints.m, k, lower);
       } else {
         choleskySolve(L!, k, g, x);
       }
@@ -138,12 +148,13 @@ export class LightingSolver {
 
 /**
  * Safety net for a QP stopped by its iteration cap: raise the light uniformly (c₀ += δ / Y₀₀
- * adds δ in every direction) by the largest violation, so the answer is still non-negative.
+ * adds δ in every direction) by the largest violation, so the answer is still non-negative (or
+ * above its `lower` bounds).
  */
-function liftToFeasible(x: Float64Array, A: Float64Array, m: number, k: number): void {
+function liftToFeasible(x: Float64Array, A: Float64Array, m: number, k: number, lower?: Float64Array): void {
   let lowest = 0;
   for (let j = 0; j < m; j++) {
-    let s = 0;
+    let s = lower ? -lower[j] : 0;
     for (let i = 0; i < k; i++) s += A[j * k + i] * x[i];
     lowest = Math.min(lowest, s);
   }

@@ -61,6 +61,27 @@ export class NormalEquations {
     return copy;
   }
 
+  /**
+   * The equations for the change Δ = C − C₀ (C₀ coefficient-major RGB, at least n coefficients):
+   * ‖b − P(C₀ + Δ)‖² has rhs_c − H C₀_c and bb_c − 2 C₀_c·rhs_c + C₀_cᵀ H C₀_c (a base light's
+   * correction, BaseEnvironment.ts).
+   */
+  shiftedBy(base: ArrayLike<number>): NormalEquations {
+    const n = this.n, out = this.clone();
+    for (let c = 0; c < 3; c++) {
+      let linear = 0, quadratic = 0;
+      for (let i = 0; i < n; i++) {
+        let h = 0;
+        for (let j = 0; j < n; j++) h += this.H[i * n + j] * base[3 * j + c];
+        out.rhs[c * n + i] -= h;
+        linear += base[3 * i + c] * this.rhs[c * n + i];
+        quadratic += base[3 * i + c] * h;
+      }
+      out.bb[c] += quadratic - 2 * linear;
+    }
+    return out;
+  }
+
   private accumulate(row: ArrayLike<number>, offset: number, r: number, g: number, b: number, weight: number, what: string): void {
     const n = this.n;
     if (!Number.isInteger(offset) || offset < 0 || offset + n > row.length) {
