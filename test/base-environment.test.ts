@@ -1,15 +1,19 @@
 // The base environment (BaseEnvironment.ts): its SH projection against a direct quadrature of the
-// full map, the area-preserving downscale it projects from, and the darkening bounds' guarantee:
-// no constraint direction may be darkened by more than the least map pixel in its cell.
+// full map, the area-preserving downscale it projects from, and its Gram matrices against the
+// projection of a gain times the map.
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { fixturePath } from './fixtures/fixturePath.ts';
-import { areaDownscale, baseEnvironment } from '../src/core/environment/BaseEnvironment.ts';
+import { areaDownscale, baseEnvironment, GAIN_COEFFICIENTS } from '../src/core/environment/BaseEnvironment.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { latLongDirection, latLongPixelSolidAngle, projectLatLong } from '../src/core/sh/latlong.ts';
-import { constraintDirections, NON_NEGATIVITY_DIRECTION_COUNT } from '../src/core/solve/constraintDirections.ts';
+import { evalSH } from '../src/core/sh/basis.ts';
 import { mulberry32 } from '../src/core/seededRandom.ts';
 import type { RGBImage } from '../src/core/specular/cubeLayouts.ts';
+import { parseOBJ } from '../src/core/mesh/obj.ts';
+import { computeTransfer } from '../src/core/prt/computeTransfer.ts';
+import { DiffuseDesign } from '../src/core/design/DiffuseDesign.ts';
+import { fibonacciDirections } from '../src/core/solve/constraintDirections.ts';
 
 const studio = decodeRGBE(new Uint8Array(readFileSync(fixturePath('hdri/studio_small_03_1k.hdr'))), 'studio_small_03_1k.hdr');
 
@@ -42,32 +46,61 @@ describe('base environment', () => {
     for (let k = 0; k < 30; k++) expect(half.sh[k]).toBeCloseTo(0.5 * exact[k], 10);
   });
 
-  it('never lets a direction darken by more than any map pixel within its cell holds (random maps, seed 5)', () => {
-    const random = mulberry32(5);
-    const width = 96, height = 48;
-    const data = Float32Array.from({ length: 3 * width * height }, () => (random() < 0.1 ? 0.01 * random() : 1 + 5 * random()));
-    const base = baseEnvironment({ width, height, data }, 1, 'random');
-    const dirs = constraintDirections(), m = NON_NEGATIVITY_DIRECTION_COUNT;
-    const radius = Math.sqrt((4 * Math.PI) / m), cosRadius = Math.cos(radius);
-    const d = [0, 0, 0];
-    let checks = 0, tight = 0;
-    for (let j = 0; j < height; j++) {
-      for (let i = 0; i < width; i++) {
-        latLongDirection(i, j, width, height, d);
-        for (let k = 0; k < m; k++) {
-          if (d[0] * dirs[3 * k] + d[1] * dirs[3 * k + 1] + d[2] * dirs[3 * k + 2] < cosRadius) continue;
-          for (let c = 0; c < 3; c++) {
-            const value = data[3 * (j * width + i) + c];
-            expect(base.darkening[c * m + k]).toBeLessThanOrEqual(value);
-            if (base.darkening[c * m + k] === value) tight++;
-          }
-          checks++;
-        }
+  it('Γ, the base as a weight between SH functions, makes the projection of a gain times the base (studio map, seed 3)', () => {
+    const base = baseEnvironment(studio, 1, 'studio');
+    const n = 16, N = GAIN_COEFFICIENTS;
+    // A smooth positive gain at 4 bands, its coefficients γ; g · base projected directly on the map.
+    const random = mulberry32(3);
+    const gamma = Float64Array.from({ length: 3 * n }, (_, k) => (k < 3 ? 1.5 : 0.3 * (random() - 0.5)));
+    const product = new Float32Array(studio.data.length), y = new Float64Array(n), d = [0, 0, 0];
+    for (let j = 0; j < studio.height; j++) for (let i = 0; i < studio.width; i++) {
+      latLongDirection(i, j, studio.width, studio.height, d);
+      evalSH(4, d[0], d[1], d[2], y);
+      for (let c = 0; c < 3; c++) {
+        let g = 0;
+        for (let k = 0; k < n; k++) g += gamma[3 * k + c] * y[k];
+        product[3 * (j * studio.width + i) + c] = g * studio.data[3 * (j * studio.width + i) + c];
       }
     }
-    expect(checks).toBeGreaterThan(width * height); // every pixel is in some direction's cell
-    expect(tight).toBeGreaterThan(100); // and the bound is the pixel's own value where it is the cell's least
-    expect(Math.min(...base.darkening)).toBeGreaterThanOrEqual(0);
+    const direct = projectLatLong(product, studio.width, studio.height, 8);
+    let worst = 0;
+    for (let c = 0; c < 3; c++) for (let a = 0; a < N; a++) {
+      let s = 0;
+      for (let b = 0; b < n; b++) s += base.gram[c * N * N + a * N + b] * gamma[3 * b + c];
+      worst = Math.max(worst, Math.abs(s - direct[3 * a + c]));
+    }
+    console.log(`Γ γ (from 256 × 128) vs the 1024 × 512 projection of g · base: worst ${(worst / direct[0]).toExponential(2)} of c₀`);
+    expect(worst).toBeLessThan(5e-3 * direct[0]); // (the 256-wide quadrature of the studio's sharp softboxes)
+    // g ≡ 1 (γ₀ = 1/Y₀₀): Γ's first column over Y₀₀ is the base's own projection.
+    const Y00 = 0.5 / Math.sqrt(Math.PI);
+    for (let a = 0; a < N; a++) expect(Math.abs(base.gram[a * N] / Y00 - base.sh[3 * a])).toBeLessThan(2e-3 * base.sh[0]);
+  });
+
+  it('a darkening paint drives the gain to zero where it must and no lower: g ≥ 0 over 20,000 directions, not only the solve\'s 2,562', () => {
+    const mesh = parseOBJ(readFileSync(fixturePath('meshes/torus.obj'), 'utf8'));
+    const bands = 6, transfer = computeTransfer(mesh, { bands, samples: 64, shadows: true });
+    const design = new DiffuseDesign(mesh, transfer, bands, [0.8, 0.8, 0.8]);
+    design.setBase(baseEnvironment(studio, 1, 'studio'));
+    const top = Array.from({ length: mesh.positions.length / 3 }, (_, v) => v).filter((v) => mesh.normals[3 * v + 1] > 0.7);
+    design.setStrokes([{ id: 'dark', kind: 'diffuse', color: [0.001, 0.001, 0.001], vertices: top }]);
+    design.solve({ bands, nonNegative: true, adaptive: false }, [0, 0, 0, 1]);
+    const gain = design.gain!;
+    const n = gain.bands * gain.bands, y = new Float64Array(n), dirs = fibonacciDirections(20000);
+    let lowest = Infinity, highest = -Infinity, dark = 0;
+    for (let k = 0; k < 20000; k++) {
+      evalSH(gain.bands, dirs[3 * k], dirs[3 * k + 1], dirs[3 * k + 2], y);
+      for (let c = 0; c < 3; c++) {
+        let g = 1;
+        for (let i = 0; i < n; i++) g += gain.coefficients[3 * i + c] * y[i];
+        lowest = Math.min(lowest, g);
+        highest = Math.max(highest, g);
+        if (g < 0.05) dark++;
+      }
+    }
+    console.log(`darkened gain: from ${lowest.toExponential(2)} to ${highest.toFixed(2)} over 20,000 directions, below 0.05 in ${dark} channel values`);
+    expect(dark).toBeGreaterThan(1000); // the paint took the upper light away…
+    // …down to zero, not below: up to the gain's dip between constraint directions, which the exports clamp.
+    expect(lowest).toBeGreaterThan(-0.01 * highest);
   });
 
   it('refuses a map that is not twice as wide as high, or holds a non-finite value, naming it', () => {

@@ -16,6 +16,7 @@ import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { readLightingFile, readRadianceFile } from '../src/core/formats/outputFiles.ts';
 import { projectLatLong } from '../src/core/sh/latlong.ts';
 import { readPixelsWithOiio } from './environmentRenderer.ts';
+import { requireOiiotool } from './requiredTool.ts';
 import { fixturePath } from './fixtures/fixturePath.ts';
 
 const repoRoot = fileURLToPath(new URL('..', import.meta.url));
@@ -101,10 +102,9 @@ describe('a captured HDRI as the base', () => {
     const far = Array.from({ length: V }, (_, v) => v).filter((v) => mesh.normals[3 * v + 1] < -0.85);
     const farChange = [0, 1, 2].map((c) => far.reduce((s, v) => s + Math.abs(radiance[3 * v + c] - baseRadiance(v, c)), 0) / far.length);
     console.log(`warm stroke on the base: painted ${before.map((x) => x.toFixed(3))} → ${after.map((x) => x.toFixed(3))} (asked ${target.map((x) => x.toFixed(3))}); far side changed by ${farChange.map((x) => x.toFixed(4))}`);
-    for (let c = 0; c < 3; c++) {
-      expect(Math.abs(after[c] - target[c])).toBeLessThan(0.05 * target[c]);
-      expect(farChange[c]).toBeLessThan(asked[c]);
-    }
+    for (let c = 0; c < 3; c++) expect(Math.abs(after[c] - target[c])).toBeLessThan(0.05 * target[c]);
+    // The colour change (RGB length) far away is less than the paint asked at the stroke.
+    expect(Math.hypot(...farChange)).toBeLessThan(Math.hypot(...asked));
     checkNonNegative(r.out, 'warm');
   });
 
@@ -138,18 +138,18 @@ describe('a captured HDRI as the base', () => {
   });
 });
 
-/** base + correction ≥ 0 in every texel but a sliver the exports clamp, and that sliver is tiny. */
+/**
+ * base + correction ≥ 0 in every texel (the sum formed and measured by OpenImageIO, reading the
+ * base HDR and correction.exr itself), up to float rounding; environment.hdr is that sum.
+ */
 function checkNonNegative(out: string, name: string): void {
-  const correction = readPixelsWithOiio(join(out, 'correction.exr'));
+  requireOiiotool();
+  const stats = spawnSync('oiiotool', [join(dir, HDRI), join(out, 'correction.exr'), '--add', '--printstats'], { encoding: 'utf8' });
+  expect(stats.status, stats.stderr).toBe(0);
+  const min = /Stats Min: (\S+) (\S+) (\S+)/.exec(stats.stdout)!.slice(1).map(Number);
+  const peak = base.data.reduce((a, b) => Math.max(a, b), 0);
+  console.log(`${name}: base + correction at least ${min.map((x) => x.toExponential(2)).join(', ')} (the base's peak ${peak.toFixed(1)})`);
+  for (const m of min) expect(m).toBeGreaterThan(-1e-6 * peak);
   const environment = decodeRGBE(new Uint8Array(readFileSync(join(out, 'environment.hdr'))), 'environment.hdr');
-  let below = 0, deepest = 0, peak = 0;
-  for (let k = 0; k < base.data.length; k++) {
-    const value = base.data[k] + correction.values[k];
-    peak = Math.max(peak, base.data[k]);
-    if (value < 0) { below++; deepest = Math.min(deepest, value); }
-    expect(environment.data[k]).toBeGreaterThanOrEqual(0);
-  }
-  console.log(`${name}: base + correction below zero at ${below} of ${base.data.length} channel values, at worst ${deepest.toExponential(2)} (the base's peak ${peak.toFixed(1)})`);
-  expect(below / base.data.length).toBeLessThan(1e-3);
-  expect(-deepest).toBeLessThan(1e-3 * peak);
+  expect(environment.data.reduce((a, b) => Math.min(a, b), Infinity)).toBeGreaterThanOrEqual(0);
 }

@@ -32,6 +32,8 @@ export interface DesignResult {
   specular: SpecularLighting;
   /** Whether the highlight includes the lobe's view of `shPart` (a coupled solve). */
   coupled: boolean;
+  /** Over a base environment, the solved gain correction γ (design frame; BaseEnvironment.ts); else null. */
+  gain: DesignLighting | null;
 }
 
 /** Refuses what the session asks for but this version cannot do, before any long work. */
@@ -97,12 +99,12 @@ export async function runDesign(input: DesignInput): Promise<DesignResult> {
   if (uncoupledSpecular) {
     const lighting = design.solve(session.solver, session.rotation);
     const radiance = diffuseRadiance(transfer, bands, lighting, session.material.albedo);
-    return { lighting, radiance, shPart: lighting, specular: uncoupledSpecular, coupled: false };
+    return { lighting, radiance, shPart: lighting, specular: uncoupledSpecular, coupled: false, gain: design.gain };
   }
   const material = materialOf(session, input.sessionPath).specular;
   const solved = new CoupledSolver().solve(design, lights, material, session.solver, session.rotation, { warmStart: false });
   reportSpecular(input, solved.specular);
   note(`coupled solve: one environment for diffuse and specular paint, ${solved.rounds} round${solved.rounds > 1 ? 's' : ''}${solved.converged ? '' : ' (stopped before converging)'}`);
   const radiance = diffuseRadiance(transfer, bands, solved.diffuse, session.material.albedo);
-  return { lighting: solved.diffuse, radiance, shPart: solved.sh, specular: solved.specular, coupled: true };
+  return { lighting: solved.diffuse, radiance, shPart: solved.sh, specular: solved.specular, coupled: true, gain: solved.gain ?? null };
 }

@@ -20,11 +20,6 @@ import { checkSupported, runDesign } from './designPipeline.ts';
 import { ensureDirectory, jsonText, writeOutputFile } from './writeOutput.ts';
 import { note } from './progress.ts';
 import { DEFAULT_WIDTH } from './args.ts';
-import { baseLighting } from '../core/design/DiffuseDesign.ts';
-import { rotateLighting } from '../core/design/lightingRotation.ts';
-import type { DesignLighting } from '../core/design/DesignLighting.ts';
-import type { Quaternion } from '../core/math/geometry.ts';
-import { isIdentityQuaternion } from '../core/rotation/quaternion.ts';
 
 export interface SolveOptions {
   /** Lat-long width; default the base environment's, or DEFAULT_WIDTH. */
@@ -35,20 +30,18 @@ export interface SolveOptions {
   layouts: readonly EnvironmentLayout[];
 }
 
-const turned = (lighting: DesignLighting, rotation: Quaternion) => (isIdentityQuaternion(rotation) ? lighting : rotateLighting(lighting, rotation));
-
 export async function solveCommand(sessionPath: string, outDir: string, options: SolveOptions): Promise<void> {
   const input = await loadDesignInput(sessionPath);
   checkSupported(input);
   await ensureDirectory(outDir, '--out');
-  const { lighting, radiance, shPart, specular, coupled } = await runDesign(input);
+  const { lighting, radiance, shPart, specular, coupled, gain } = await runDesign(input);
   await writeOutputFile(join(outDir, 'lighting.json'), jsonText(lightingFile(lighting)));
   await writeOutputFile(join(outDir, 'radiance.json'), jsonText(radianceFile(radiance)));
   const { base } = input, rotation = specular.rotation;
   const parts = {
     sh: shPart,
     specular: { cube: specular.cube, rotation },
-    base: base ? { image: base.image, sh: turned(baseLighting(base, shPart.bands), rotation).coefficients, rotation } : null,
+    base: base && gain ? { image: base.image, gain, rotation } : null,
   };
   const width = options.width ?? base?.image.width ?? DEFAULT_WIDTH;
   const written: string[] = [];

@@ -6,8 +6,14 @@
 // and exported is the session rotation applied to it, R(q) C. A stroke painted while the rotation
 // was q_s saw R(q_s) C, so its rows constrain T · M(q_s) C, i.e. the row (M(q_s))ᵀ T.
 //
-// With a base environment (BaseEnvironment.ts) C = C₀ + Δ: the solve is for the correction Δ,
-// on targets less the base's own shading, darkening no direction below zero light.
+// With a base environment (BaseEnvironment.ts) the solve is for the gain g = 1 + γ on the base:
+// C = C₀ + Γ γ per channel, on targets less the base's own shading, γ ≥ −1 on the constraint
+// directions (a darkening goes down to zero light). Least change: the unpainted model should look
+// as it does under the base as far as the paint allows, so the correction's shading of every
+// vertex is a weak prior, LEAST_CHANGE · (painted weight / all vertices' weight) · Σ_v (T_v · c)²,
+// which a painted region's few constraints cannot otherwise bound (with the solve's tiny ridge
+// alone, a warm dab on a torus's top changed its underside by more than the dab asked; at 0.05 the
+// underside changes by half of it and the dab is met within 2 %: test/cli-environment.test.ts).
 
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
 import type { SolverSettings, Stroke } from '../formats/Session.ts';
@@ -23,6 +29,10 @@ import { rotateLighting } from './lightingRotation.ts';
 import { shRotationMatrix, rotateSHVectorTransposed } from '../rotation/shRotation.ts';
 import { grewAlongPath } from '../strokes/strokeChanges.ts';
 import type { BaseEnvironment } from '../environment/BaseEnvironment.ts';
+import { congruence, gramBlock, gramTimes } from '../environment/gainField.ts';
+
+/** The least-change prior's weight beside the paint (see above): the paint is met to about this fraction. */
+const LEAST_CHANGE = 0.05;
 
 export class DiffuseDesign {
   private strokes: Stroke[] = [];
@@ -41,6 +51,11 @@ export class DiffuseDesign {
   private rotatedRow: Float64Array;
   private albedo: Vec3;
   private base_: BaseEnvironment | null = null;
+  /** Per channel (the gain's normal matrix differs by channel). */
+  private readonly gainSolvers = [new LightingSolver(), new LightingSolver(), new LightingSolver()];
+  private gain_: DesignLighting | null = null;
+  /** Σ_v T_v T_vᵀ over every vertex at `bands` (the least-change prior), made on first need. */
+  private appearance: { n: number; H: Float64Array; trace: number } | null = null;
 
   constructor(
     readonly mesh: TriangleMesh,
@@ -128,6 +143,13 @@ export class DiffuseDesign {
 
   setBase(base: BaseEnvironment | null): void {
     this.base_ = base;
+    this.gain_ = null;
+    for (const s of this.gainSolvers) s.reset();
+  }
+
+  /** The last solve's gain correction γ over the base (design frame, coefficient-major RGB; g = 1 + γ); null without a base. */
+  get gain(): DesignLighting | null {
+    return this.gain_;
   }
 
   get surfaceAlbedo(): Vec3 {
@@ -142,15 +164,9 @@ export class DiffuseDesign {
     const base = this.base_;
     if (this.equations.rows === 0) {
       lighting = base ? baseLighting(base, bands) : defaultLighting();
+      this.gain_ = base ? { bands, coefficients: new Float64Array(3 * bands * bands) } : null;
     } else if (base) {
-      const result = this.solver.solve(this.equations.shiftedBy(base.sh), {
-        maxBands: bands,
-        nonNegative: settings.nonNegative,
-        adaptive: settings.adaptive,
-        darkening: base.darkening,
-      });
-      lighting = baseLighting(base, bands);
-      for (let k = 0; k < result.coefficients.length; k++) lighting.coefficients[k] += result.coefficients[k];
+      ({ lighting, gain: this.gain_ } = this.solveGain(base, settings, bands));
     } else {
       const result = this.solver.solve(this.equations, {
         maxBands: bands,
@@ -160,6 +176,57 @@ export class DiffuseDesign {
       lighting = { bands: result.bands, coefficients: result.coefficients };
     }
     return isIdentityQuaternion(rotation) ? lighting : rotateLighting(lighting, rotation);
+  }
+
+  /**
+   * Over a base: the normal equations of the correction c = C − C₀ (the painted rows' targets less
+   * the base's shading, and the least-change prior), at the bands `settings` allows. Null without a base.
+   */
+  correctionEquations(settings: SolverSettings): NormalEquations | null {
+    const base = this.base_;
+    if (!base) return null;
+    const ne = this.normalEquations(settings).shiftedBy(base.sh), n = ne.n;
+    if (this.appearance?.n !== n) {
+      const H = new Float64Array(n * n);
+      const V = this.mesh.positions.length / 3;
+      for (let v = 0; v < V; v++) {
+        const o = v * this.stride;
+        for (let i = 0; i < n; i++) {
+          const t = this.transfer[o + i];
+          if (t === 0) continue;
+          for (let j = 0; j < n; j++) H[i * n + j] += t * this.transfer[o + j];
+        }
+      }
+      let trace = 0;
+      for (let i = 0; i < n; i++) trace += H[i * n + i];
+      this.appearance = { n, H, trace };
+    }
+    let painted = 0;
+    for (let i = 0; i < n; i++) painted += ne.H[i * n + i];
+    if (ne.rows > 0 && this.appearance.trace > 0) {
+      const weight = (LEAST_CHANGE * painted) / this.appearance.trace;
+      for (let k = 0; k < n * n; k++) ne.H[k] += weight * this.appearance.H[k];
+    }
+    return ne;
+  }
+
+  /** C = C₀ + Γ γ per channel, γ the least-squares gain with γ ≥ −1 on the constraint directions. */
+  private solveGain(base: BaseEnvironment, settings: SolverSettings, bands: number): { lighting: DesignLighting; gain: DesignLighting } {
+    const shifted = this.correctionEquations(settings)!, n = shifted.n;
+    const lighting = baseLighting(base, bands), gain = { bands, coefficients: new Float64Array(3 * n) };
+    for (let c = 0; c < 3; c++) {
+      const gram = gramBlock(base, c, n);
+      const channel = new NormalEquations(n);
+      channel.H.set(congruence(gram, shifted.H, n));
+      channel.rhs.set(gramTimes(gram, n, shifted.rhs, n, 1, c * n), c * n);
+      channel.rows = shifted.rows;
+      const result = this.gainSolvers[c].solve(channel, { maxBands: bands, nonNegative: settings.nonNegative, adaptive: settings.adaptive, floor: -1 });
+      const k = result.bands * result.bands;
+      const correction = gramTimes(gram, n, result.coefficients, k, 3, c);
+      for (let i = 0; i < n; i++) lighting.coefficients[3 * i + c] += correction[i];
+      for (let i = 0; i < k; i++) gain.coefficients[3 * i + c] = result.coefficients[3 * i + c];
+    }
+    return { lighting, gain };
   }
 
   private resize(bands: number): void {

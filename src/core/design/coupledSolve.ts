@@ -27,11 +27,12 @@
 // With no diffuse paint the SH part is the default light, held (as the uncoupled solve shows it):
 // the lights then make the highlights over it.
 //
-// Over a base environment (BaseEnvironment.ts) c is the SH correction Δ to the base's projection
-// C₀: the diffuse equations are those of Δ (NormalEquations.shiftedBy), Δ may darken each
-// constraint direction down to the base's least value there, and with no diffuse paint Δ = 0.
-// The highlights see the base through its SH projection (the lobe's view of C₀ + Δ: the base's
-// detail beyond 8 bands is not in them yet). The SH part returned is C₀ + Δ.
+// Over a base environment (BaseEnvironment.ts) c is the SH correction Γ γ to the base's projection
+// C₀, γ the gain field's (g = 1 + γ): the diffuse equations are those of the correction
+// (DiffuseDesign.correctionEquations, with its least-change prior), each QP step solves in γ (gainField.ts: H → Γ H Γ on the SH
+// block), γ ≥ −1 on the constraint directions, all bands kept; with no diffuse paint γ = 0. The
+// highlights see the base through its SH projection (the lobe's view of C₀ + c: the base's detail
+// beyond 8 bands is not in them yet). The SH part returned is C₀ + c, and the gain with it.
 
 import type { SolverSettings } from '../formats/Session.ts';
 import type { Quaternion } from '../math/geometry.ts';
@@ -52,6 +53,7 @@ import { NormalEquations } from '../solve/NormalEquations.ts';
 import { adaptiveBands, numericalRank } from '../solve/adaptiveBands.ts';
 import { choleskyFactor } from '../solve/cholesky.ts';
 import { evalSH } from '../sh/basis.ts';
+import { congruence, gramBlock, gramTimes } from '../environment/gainField.ts';
 import type { SpecularMaterial } from '../specular/SpecularMaterial.ts';
 
 /** A full solve stops when a round lowers E by less than this fraction of E (or of E's scale). */
@@ -66,6 +68,8 @@ export interface CoupledLighting {
   sh: DesignLighting;
   /** All of L's diffuse light: the SH part plus the lights' SH projection, at the equations' bands. */
   diffuse: DesignLighting;
+  /** Over a base: the gain correction γ (design frame; g = 1 + γ, BaseEnvironment.ts); else absent. */
+  gain?: DesignLighting;
   /** The lights (their fit includes the lobe's view of the SH part). */
   specular: SpecularLighting;
   rounds: number;
@@ -93,10 +97,10 @@ interface Problem {
   albedo: readonly number[];
   ks: readonly number[];
   settings: SolverSettings;
-  /** How far each constraint direction may go below zero (BaseEnvironment.darkening); none without a base. */
-  darkening: Float64Array | undefined;
   /** The base's SH light C₀ (design frame, ≥ n coefficients), which c corrects; null without a base. */
   baseSH: Float64Array | null;
+  /** Γ per channel at n coefficients (gainField.ts); null without a base. */
+  grams: Float64Array[] | null;
 }
 
 /** The lights as the design last solved them: its units' system, intensities and SH projections. */
@@ -114,15 +118,18 @@ export class CoupledSolver {
   private readonly shSolvers = [new LightingSolver(), new LightingSolver(), new LightingSolver()];
   /** The last SH part, design frame, coefficient-major RGB at `n` coefficients. */
   private sh: Float64Array | null = null;
+  /** The gain the last QP step found (over a base), coefficient-major RGB at `n` coefficients. */
+  private gain = new Float64Array(0);
 
   /** Solves L for the two designs' paint; `rotation` is the session rotation the answer is shown with. */
   solve(diffuse: DiffuseDesign, specular: SpecularDesign, material: SpecularMaterial, settings: SolverSettings, rotation: Quaternion, options: CoupledSolveOptions = {}): CoupledLighting {
     const live = options.live === true;
     const warm = live || (options.warmStart ?? true);
     const base = diffuse.base;
-    const ne = base ? diffuse.normalEquations(settings).shiftedBy(base.sh) : diffuse.normalEquations(settings);
+    const ne = diffuse.correctionEquations(settings) ?? diffuse.normalEquations(settings);
     const n = ne.n, bands = Math.round(Math.sqrt(n));
-    const problem: Problem = { ne, n, bands, factors: lobeBandFactors(lobeKernel(material), bands), albedo: diffuse.surfaceAlbedo, ks: material.specular, settings, darkening: base?.darkening, baseSH: base?.sh ?? null };
+    const problem: Problem = { ne, n, bands, factors: lobeBandFactors(lobeKernel(material), bands), albedo: diffuse.surfaceAlbedo, ks: material.specular, settings, baseSH: base?.sh ?? null, grams: base ? [0, 1, 2].map((ch) => gramBlock(base, ch, n)) : null };
+    this.gain = new Float64Array(3 * n);
     const fixedSH = ne.rows === 0;
     let c = warm && this.sh?.length === 3 * n ? this.sh : null;
     if (fixedSH || !c) c = fixedSH && !base ? padded(defaultLighting(), n) : new Float64Array(3 * n);
@@ -170,7 +177,8 @@ export class CoupledSolver {
     const glossy = new Float64Array(3 * n);
     for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) for (let ch = 0; ch < 3; ch++) glossy[3 * i + ch] = problem.factors[l] * shPart.coefficients[3 * i + ch];
     const specularLighting: SpecularLighting = { ...lighting!, glossy: { bands, coefficients: glossy } };
-    return { sh: turn(shPart), diffuse: turn({ bands, coefficients: total }), specular: specularLighting, rounds, converged, objective };
+    const gain = base ? { gain: { bands, coefficients: this.gain.slice() } } : {};
+    return { sh: turn(shPart), diffuse: turn({ bands, coefficients: total }), specular: specularLighting, rounds, converged, objective, ...gain };
   }
 
   /** Forget the warm start (the next solve starts from nothing). */
@@ -240,8 +248,20 @@ export class CoupledSolver {
         channel.rhs[ch * n + i] = a2 * v + k2 * u;
       }
       channel.rows = ne.rows + count;
-      const result = this.shSolvers[ch].solve(channel, { maxBands: used, nonNegative: settings.nonNegative, adaptive: false, darkening: problem.darkening });
-      for (let i = 0; i < used * used; i++) c[3 * i + ch] = result.coefficients[3 * i + ch];
+      const gram = problem.grams?.[ch];
+      if (gram) {
+        // In the gain's coefficients γ (c = Γ γ), γ ≥ −1.
+        channel.H.set(congruence(gram, channel.H, n));
+        channel.rhs.set(gramTimes(gram, n, channel.rhs, n, 1, ch * n), ch * n);
+      }
+      const result = this.shSolvers[ch].solve(channel, { maxBands: used, nonNegative: settings.nonNegative, adaptive: false, floor: gram ? -1 : 0 });
+      if (gram) {
+        const correction = gramTimes(gram, n, result.coefficients, used * used, 3, ch);
+        for (let i = 0; i < n; i++) c[3 * i + ch] = correction[i];
+        for (let i = 0; i < used * used; i++) this.gain[3 * i + ch] = result.coefficients[3 * i + ch];
+      } else {
+        for (let i = 0; i < used * used; i++) c[3 * i + ch] = result.coefficients[3 * i + ch];
+      }
     }
     return c;
   }
@@ -315,8 +335,15 @@ export class CoupledSolver {
         for (let q = 0; q < count; q++) ab += columns[j][q] * (system.targets[3 * q + ch] - baseSeen[3 * q + ch]);
         g[nc + j] = a2 * pr + k2 * ab;
       }
-      const x = solveNonNegativeQP(H, g, N, directions, m, nc, problem.darkening?.subarray(ch * m, (ch + 1) * m));
-      for (let i = 0; i < nc; i++) c[3 * i + ch] = x[i];
+      const gram = problem.grams?.[ch];
+      if (gram) toGain(gram, H, g, N, nc);
+      const x = solveNonNegativeQP(H, g, N, directions, m, nc, gram ? -1 : 0);
+      if (gram) {
+        const correction = gramTimes(gram, nc, x, nc);
+        for (let i = 0; i < nc; i++) { c[3 * i + ch] = correction[i]; this.gain[3 * i + ch] = x[i]; }
+      } else {
+        for (let i = 0; i < nc; i++) c[3 * i + ch] = x[i];
+      }
       for (let j = 0; j < kw; j++) w[3 * lit[j] + ch] = x[nc + j];
     }
     specular.setIntensities(w);
@@ -385,7 +412,7 @@ function lightsProjection(lights: LightState, n: number): Float64Array {
 /** The SH part's band count: as the uncoupled solve adapts it, on all the rows it answers to. */
 function bandsToUse(problem: Problem, unitRowsOf: Float64Array, count: number): number {
   const { ne, n, bands, settings } = problem;
-  if (!settings.adaptive) return bands;
+  if (!settings.adaptive || problem.grams) return bands; // (a gain keeps every band: Γ mixes them)
   const combined = ne.H.slice();
   addOuterProducts(combined, unitRowsOf, count, n, 1);
   return adaptiveBands(numericalRank(combined, n), bands);
@@ -409,12 +436,27 @@ function restrict(rows: Float64Array, count: number, n: number, width: number): 
 }
 
 /**
- * min ½xᵀHx − gᵀx subject to L_SH ≥ −darkening on the constraint directions (`directions`, m × nc,
- * on the first nc variables; darkening 0 when absent) and the rest ≥ 0, by the dual active-set QP
- * on the problem scaled as LightingSolver scales its own (H by its mean diagonal, a ridge of
- * RIDGE, g by its largest entry).
+ * The joint problem (N × N, its first nc variables the SH block) in the gain's coefficients:
+ * with x = diag(Γ, I) x′, H ← diag(Γ, I) H diag(Γ, I) and g ← diag(Γ, I) g, in place.
  */
-function solveNonNegativeQP(H: Float64Array, g: Float64Array, N: number, directions: Float64Array, m: number, nc: number, darkening?: Float64Array): Float64Array {
+function toGain(gram: Float64Array, H: Float64Array, g: Float64Array, N: number, nc: number): void {
+  const block = new Float64Array(nc * nc);
+  for (let i = 0; i < nc; i++) for (let j = 0; j < nc; j++) block[i * nc + j] = H[i * N + j];
+  const inGain = congruence(gram, block, nc);
+  for (let i = 0; i < nc; i++) for (let j = 0; j < nc; j++) H[i * N + j] = inGain[i * nc + j];
+  for (let j = nc; j < N; j++) {
+    const column = gramTimes(gram, nc, H, nc, N, j); // Γ H_cw, column j
+    for (let i = 0; i < nc; i++) H[i * N + j] = H[j * N + i] = column[i];
+  }
+  g.set(gramTimes(gram, nc, g, nc), 0);
+}
+
+/**
+ * min ½xᵀHx − gᵀx subject to L_SH ≥ floor (≤ 0) on the constraint directions (`directions`, m × nc,
+ * on the first nc variables) and the rest ≥ 0, by the dual active-set QP on the problem scaled as
+ * LightingSolver scales its own (H by its mean diagonal, a ridge of RIDGE, g by its largest entry).
+ */
+function solveNonNegativeQP(H: Float64Array, g: Float64Array, N: number, directions: Float64Array, m: number, nc: number, floor = 0): Float64Array {
   let trace = 0, gMax = 0;
   for (let i = 0; i < N; i++) { trace += H[i * N + i]; gMax = Math.max(gMax, Math.abs(g[i])); }
   const x = new Float64Array(N);
@@ -430,9 +472,9 @@ function solveNonNegativeQP(H: Float64Array, g: Float64Array, N: number, directi
   for (let j = 0; j < m; j++) for (let i = 0; i < nc; i++) C[j * N + i] = directions[j * nc + i];
   for (let j = nc; j < N; j++) C[(m + j - nc) * N + j] = 1;
   let lower: Float64Array | undefined;
-  if (darkening) {
+  if (floor < 0) {
     lower = new Float64Array(m + N - nc); // (the lights' rows stay at w ≥ 0)
-    for (let j = 0; j < m; j++) lower[j] = -darkening[j] * (scaleH / gMax);
+    lower.fill(floor * (scaleH / gMax), 0, m);
   }
   const qp = new DualActiveSetQP(N);
   qp.setHessian(Hs);

@@ -1,36 +1,40 @@
 // A captured environment as the design's base lighting (docs/contract.md `environment`): strokes
-// paint corrections Δ to it, and the designed light is base + Δ (envyLight's premise, Pellacini,
-// SIGGRAPH 2010: edit a natural light, do not start from black). What the solve needs of it:
-//   - its SH projection L₀ (the base's diffuse light, through the same transfer as the paint):
-//     the diffuse solve is for Δ on the targets t − T L₀, regularised towards Δ = 0 (least change);
-//   - per non-negativity direction ωⱼ (constraintDirections.ts) and channel, the least radiance the
-//     map holds within that direction's cell, mⱼ: the correction may darken down to zero light,
-//     L₀-free — Δ(ωⱼ) ≥ −mⱼ keeps base(ω) + Δ(ω) ≥ 0 at every map pixel of the cell, up to Δ's own
-//     change across a cell (4°, small beside 8 bands' 22° half-wavelength; the exports clamp that
-//     remainder, environmentImages.ts).
+// paint corrections to it (envyLight's premise, Pellacini, SIGGRAPH 2010: edit a natural light, do
+// not start from black). The correction is a gain field: the designed light is g(ω) · base(ω)
+// (plus the specular brush's lights), g smooth — an SH function at the solve's bands — and ≥ 0
+// on the non-negativity directions, so a darkening goes down to zero light and never below, at
+// every pixel of the map, and an unpainted design (g ≡ 1) is the base itself. What the solve
+// needs of the base:
+//   - its SH projection L₀ (its diffuse light through the same transfer as the paint);
+//   - per channel the Gram matrix of the base as a weight, Γᵢⱼ = ∫ base(ω) Yᵢ(ω) Yⱼ(ω) dω: the SH
+//     projection of g · base is Γ g exactly, for g within the bands (Sloan, Kautz & Snyder 2002,
+//     §6, the product of SH functions as a matrix), so the diffuse light of a gain is linear in it.
+// g = 1 is the constant 1/Y₀₀ · Y₀, and Γ (1/Y₀₀) e₀ = L₀.
 // The map is kept as read (× strength), in the design frame: the session rotation turns base and
 // corrections together.
 
 import { ImageError } from '../formats/ImageError.ts';
-import { latLongPixelSolidAngle, projectLatLong } from '../sh/latlong.ts';
-import { MAX_SH_BANDS } from '../sh/basis.ts';
-import { constraintDirections, NON_NEGATIVITY_DIRECTION_COUNT } from '../solve/constraintDirections.ts';
+import { latLongDirection, latLongPixelSolidAngle, projectLatLong } from '../sh/latlong.ts';
+import { evalSH, MAX_SH_BANDS, shCount } from '../sh/basis.ts';
 import type { RGBImage } from '../specular/cubeLayouts.ts';
 
 /** The SH projection reads the map at most this wide (area-averaged down to it: bands ≤ 8 do not see finer detail). */
 const PROJECTION_WIDTH = 1024;
-/** The darkening bounds read the map's minimum at most this wide. */
-const MINIMUM_WIDTH = 512;
-/** A constraint direction's cell: the cap within this angle (the directions' mean spacing, √(4π/N), ≥ the covering radius). */
-const CELL_RADIUS = Math.sqrt((4 * Math.PI) / NON_NEGATIVITY_DIRECTION_COUNT);
+/**
+ * The Gram matrices read the map at most this wide: their integrands reach 2 · 8 − 1 = 15 bands, a
+ * 24° wavelength, which 1.4° pixels resolve (test/base-environment.test.ts: within 0.5 % of c₀ of the full map's).
+ */
+const GRAM_WIDTH = 256;
+/** Coefficients of the Gram matrices: MAX_SH_BANDS bands. */
+export const GAIN_COEFFICIENTS = shCount(MAX_SH_BANDS);
 
 export interface BaseEnvironment {
   /** The map as read × strength: lat-long (docs/conventions.md), design frame, radiance. */
   readonly image: RGBImage;
   /** Its SH projection L₀ at MAX_SH_BANDS bands, coefficient-major RGB. */
   readonly sh: Float64Array;
-  /** m per channel, channel-major (3 · NON_NEGATIVITY_DIRECTION_COUNT, each ≥ 0): how far Δ may darken there. */
-  readonly darkening: Float64Array;
+  /** Γ per channel, channel-major: gram[c·N² + i·N + j], N = GAIN_COEFFICIENTS (a solve at fewer bands reads its leading block). */
+  readonly gram: Float64Array;
 }
 
 /** The base light of a lat-long map (`name` for messages); the map must be twice as wide as high, finite. */
@@ -52,11 +56,37 @@ export function baseEnvironment(map: RGBImage, strength: number, name: string): 
   const image: RGBImage = { width, height, data: pixels };
   const factor = Math.max(1, Math.ceil(width / PROJECTION_WIDTH));
   const coarse = factor > 1 ? areaDownscale(image, factor) : image;
+  const gramFactor = Math.max(1, Math.ceil(width / GRAM_WIDTH));
   return {
     image,
     sh: projectLatLong(coarse.data, coarse.width, coarse.height, MAX_SH_BANDS),
-    darkening: cellMinima(image),
+    gram: gramMatrices(gramFactor > 1 ? areaDownscale(image, gramFactor) : image),
   };
+}
+
+/** Γ per channel of a lat-long map, by pixel-solid-angle quadrature (both triangles filled). */
+export function gramMatrices(image: RGBImage): Float64Array {
+  const { width, height, data } = image, N = GAIN_COEFFICIENTS;
+  const gram = new Float64Array(3 * N * N), basis = new Float64Array(N), d = new Float64Array(3);
+  for (let j = 0; j < height; j++) {
+    const omega = latLongPixelSolidAngle(j, width, height);
+    for (let i = 0; i < width; i++) {
+      latLongDirection(i, j, width, height, d);
+      evalSH(MAX_SH_BANDS, d[0], d[1], d[2], basis);
+      const p = 3 * (j * width + i);
+      for (let c = 0; c < 3; c++) {
+        const w = omega * data[p + c];
+        if (w === 0) continue;
+        const block = c * N * N;
+        for (let a = 0; a < N; a++) {
+          const wa = w * basis[a];
+          for (let b = a; b < N; b++) gram[block + a * N + b] += wa * basis[b];
+        }
+      }
+    }
+  }
+  for (let c = 0; c < 3; c++) for (let a = 0; a < N; a++) for (let b = 0; b < a; b++) gram[c * N * N + a * N + b] = gram[c * N * N + b * N + a];
+  return gram;
 }
 
 /**
@@ -83,64 +113,6 @@ export function areaDownscale(image: RGBImage, factor: number): RGBImage {
     for (let I = 0; I < w; I++) {
       const columns = Math.min(width, (I + 1) * factor) - I * factor;
       for (let c = 0; c < 3; c++) out[3 * (J * w + I) + c] = sum[3 * I + c] / (weight * columns);
-    }
-  }
-  return { width: w, height: h, data: out };
-}
-
-/**
- * Per constraint direction and channel, the least value (clamped at 0) of the map over the
- * pixels whose area meets the direction's cell: the map min-pooled to at most MINIMUM_WIDTH
- * wide, then each pooled pixel within CELL_RADIUS plus its own half-diagonal of the direction.
- */
-function cellMinima(image: RGBImage): Float64Array {
-  const pooled = minPool(image, Math.max(1, Math.ceil(image.width / MINIMUM_WIDTH)));
-  const { width, height, data } = pooled;
-  const directions = constraintDirections(), m = NON_NEGATIVITY_DIRECTION_COUNT;
-  const out = new Float64Array(3 * m);
-  const dTheta = Math.PI / height, dPhi = (2 * Math.PI) / width;
-  for (let j = 0; j < m; j++) {
-    const x = directions[3 * j], y = directions[3 * j + 1], z = directions[3 * j + 2];
-    const theta = Math.acos(Math.max(-1, Math.min(1, y)));
-    const phi = Math.atan2(z, x);
-    const low = [Infinity, Infinity, Infinity];
-    const rowFrom = Math.max(0, Math.floor((theta - CELL_RADIUS) / dTheta) - 1), rowTo = Math.min(height - 1, Math.floor((theta + CELL_RADIUS) / dTheta) + 1);
-    for (let row = rowFrom; row <= rowTo; row++) {
-      const rowTheta = (row + 0.5) * dTheta, sinTheta = Math.sin(rowTheta);
-      // The pooled pixel's half-diagonal, as an angle (its longitudinal side shrinks towards the poles).
-      const half = 0.5 * Math.hypot(dTheta, dPhi * Math.max(sinTheta, Math.sin(rowTheta - 0.5 * dTheta), Math.sin(rowTheta + 0.5 * dTheta)));
-      const reach = CELL_RADIUS + half;
-      const cosReach = Math.cos(Math.min(Math.PI, reach));
-      // The columns that can be within reach: |Δφ| ≤ asin(sin reach / sin θ) away from the poles, all of them near one.
-      const edge = Math.min(rowTheta, Math.PI - rowTheta) - 0.5 * dTheta;
-      const span = edge > reach ? Math.asin(Math.sin(reach) / Math.sin(edge)) + dPhi : Math.PI;
-      const colFrom = span >= Math.PI ? 0 : Math.floor((phi - span) / dPhi + width / 2);
-      const colTo = span >= Math.PI ? width - 1 : Math.ceil((phi + span) / dPhi + width / 2);
-      for (let step = colFrom; step <= colTo; step++) {
-        const col = ((step % width) + width) % width;
-        const colPhi = 2 * Math.PI * ((col + 0.5) / width - 0.5);
-        const cosAngle = sinTheta * Math.sin(theta) * Math.cos(colPhi - phi) + Math.cos(rowTheta) * y;
-        if (cosAngle < cosReach) continue;
-        const p = 3 * (row * width + col);
-        for (let c = 0; c < 3; c++) if (data[p + c] < low[c]) low[c] = data[p + c];
-      }
-    }
-    for (let c = 0; c < 3; c++) out[c * m + j] = Number.isFinite(low[c]) ? Math.max(0, low[c]) : 0;
-  }
-  return out;
-}
-
-/** Each `factor` × `factor` block's least value per channel. */
-function minPool(image: RGBImage, factor: number): RGBImage {
-  if (factor === 1) return image;
-  const { width, height, data } = image;
-  const w = Math.ceil(width / factor), h = Math.ceil(height / factor);
-  const out = new Float32Array(3 * w * h).fill(Infinity);
-  for (let j = 0; j < height; j++) {
-    const J = Math.floor(j / factor);
-    for (let i = 0; i < width; i++) {
-      const o = 3 * (J * w + Math.floor(i / factor)), p = 3 * (j * width + i);
-      for (let c = 0; c < 3; c++) if (data[p + c] < out[o + c]) out[o + c] = data[p + c];
     }
   }
   return { width: w, height: h, data: out };

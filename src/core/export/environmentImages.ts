@@ -10,12 +10,12 @@
 // solved cube (lat-long: cubeLatLong.ts's bilinear lookup; cube layouts: the cube itself, resampled
 // only when the session rotates it).
 //
-// Over a captured base environment (BaseEnvironment.ts) the base's own map stands in for its SH
-// projection: environment = base + Δ + lights, Δ the SH correction (the SH part less the base's
-// projection, exactly zero where nothing was painted, so an unpainted design exports the base
-// pixel for pixel at its own resolution); "diffuse" is base + Δ, clamped at zero where Δ darkens
-// a little past what the base holds between the solve's constraint directions, and "correction"
-// is Δ + lights alone (negative where it darkens: a float format's part).
+// Over a captured base environment (BaseEnvironment.ts) the base's own map, times the solved gain
+// g = 1 + γ, stands in for the SH part: "diffuse" is max(0, g) · base (g ≥ 0 on the solve's
+// directions, clamped where it dips between them; g ≡ 1 exactly where nothing was painted, so an
+// unpainted design exports the base pixel for pixel at its own resolution), "environment" that
+// plus the lights, and "correction" the environment less the base (negative where it darkens: a
+// float format's part).
 
 import type { Quaternion } from '../math/geometry.ts';
 import { evalSH, shCount } from '../sh/basis.ts';
@@ -37,10 +37,10 @@ export interface EnvironmentParts {
   /** The cube lights in the design frame and the session rotation that turns them into the world; null: none. */
   specular: { cube: CubeMap; rotation: Quaternion } | null;
   /**
-   * A captured base light: its lat-long map in the design frame, the session rotation, and its SH
-   * projection in the world frame as `sh` holds it (at least sh.bands² coefficients). Absent: none.
+   * A captured base light: its lat-long map and the solved gain correction γ (SH, coefficient-major
+   * RGB), both in the design frame, and the session rotation. Absent: none.
    */
-  base?: { image: RGBImage; sh: ArrayLike<number>; rotation: Quaternion } | null;
+  base?: { image: RGBImage; gain: { bands: number; coefficients: ArrayLike<number> }; rotation: Quaternion } | null;
 }
 
 /** An image of one part in one layout; `name` has no extension (environment, diffuse-cross, specular-px, …). */
@@ -86,41 +86,46 @@ function sum(a: Float32Array, b: Float32Array): Float32Array {
   return out;
 }
 
-/** a + b clamped at zero. */
-function clampedSum(a: ArrayLike<number>, b: Float32Array): Float32Array {
-  const out = new Float32Array(b.length);
-  for (let k = 0; k < b.length; k++) out[k] = Math.max(0, a[k] + b[k]);
-  return out;
-}
+type Base = NonNullable<EnvironmentParts['base']>;
 
-/** The SH correction Δ = sh − base.sh (coefficient-major RGB at sh's bands). */
-function correctionCoefficients(sh: EnvironmentParts['sh'], base: NonNullable<EnvironmentParts['base']>): Float64Array {
-  const n = shCount(sh.bands), out = new Float64Array(3 * n);
-  for (let k = 0; k < 3 * n; k++) out[k] = sh.coefficients[k] - base.sh[k];
-  return out;
-}
-
-/** The base map along each direction (3 per texel), turned by its rotation: ω reads the map at R⁻¹ω (bilinear). */
-function baseAlong(base: NonNullable<EnvironmentParts['base']>, directions: Float64Array): Float32Array {
+/**
+ * Along each direction ω (3 per texel, world frame): the base times the gain, max(0, g) · base
+ * (or the base alone, `gained` false), read at R⁻¹ω — bilinear in the map, or the map's own pixels
+ * when `own` (the directions its own lat-long texels', unturned).
+ */
+function baseAlong(base: Base, directions: Float64Array, own: boolean, gained = true): Float32Array {
   const { image, rotation } = base, count = directions.length / 3;
+  const gain = gained ? base.gain : { bands: 1, coefficients: [0, 0, 0] };
   const out = new Float32Array(3 * count), d = new Float64Array(3), value = new Float64Array(3);
+  const n = shCount(gain.bands), y = new Float64Array(n);
   const turn = !isIdentityQuaternion(rotation);
+  const painted = Array.from(gain.coefficients).some((v) => v !== 0);
   for (let t = 0; t < count; t++) {
     if (turn) rotateVector(rotation, directions[3 * t], directions[3 * t + 1], directions[3 * t + 2], d, true);
     else d.set(directions.subarray(3 * t, 3 * t + 3));
-    sampleLatLong(image.data, image.width, image.height, d[0], d[1], d[2], value);
-    out[3 * t] = value[0]; out[3 * t + 1] = value[1]; out[3 * t + 2] = value[2];
+    if (own) value.set(image.data.subarray(3 * t, 3 * t + 3));
+    else sampleLatLong(image.data, image.width, image.height, d[0], d[1], d[2], value);
+    if (painted) evalSH(gain.bands, d[0], d[1], d[2], y);
+    for (let c = 0; c < 3; c++) {
+      let g = 1;
+      if (painted) for (let i = 0; i < n; i++) g += gain.coefficients[3 * i + c] * y[i];
+      out[3 * t + c] = g > 0 ? g * value[c] : 0;
+    }
   }
   return out;
 }
 
-/** The base map as a W × W/2 lat-long: the map itself at its own width and no rotation, else resampled. */
-function baseLatLong(base: NonNullable<EnvironmentParts['base']>, width: number): ArrayLike<number> {
-  const { image, rotation } = base;
-  if (width === image.width && isIdentityQuaternion(rotation)) return image.data;
-  const height = width / 2, directions = new Float64Array(3 * width * height), d = new Float64Array(3);
-  for (let j = 0; j < height; j++) for (let i = 0; i < width; i++) { latLongDirection(i, j, width, height, d); directions.set(d, 3 * (j * width + i)); }
-  return baseAlong(base, directions);
+function latLongDirections(width: number): Float64Array {
+  const height = width / 2, out = new Float64Array(3 * width * height), d = new Float64Array(3);
+  for (let j = 0; j < height; j++) for (let i = 0; i < width; i++) { latLongDirection(i, j, width, height, d); out.set(d, 3 * (j * width + i)); }
+  return out;
+}
+
+/** a − b. */
+function difference(a: Float32Array, b: ArrayLike<number>): Float32Array {
+  const out = new Float32Array(a.length);
+  for (let k = 0; k < a.length; k++) out[k] = a[k] - b[k];
+  return out;
 }
 
 /**
@@ -134,33 +139,36 @@ export function environmentImages(parts: EnvironmentParts, layout: EnvironmentLa
     ({ name: `${part}${suffix}`, part, image });
   const wanted = (part: EnvironmentPart) => only === undefined || only === part;
   const needsSH = only !== 'specular', needsLights = only !== 'diffuse';
-  const shCoefficients = base ? correctionCoefficients(sh, base) : sh.coefficients;
   const wantsCorrection = base !== null && wanted('correction');
   if (layout === 'latlong') {
     const { width } = sizes;
     const height = width / 2;
-    const shPart = needsSH ? shToLatLong(shCoefficients, sh.bands, width) : new Float32Array(3 * width * height);
-    const diffuse = base && needsSH && only !== 'correction' ? clampedSum(baseLatLong(base, width), shPart) : shPart;
+    const own = base !== null && width === base.image.width && isIdentityQuaternion(base.rotation);
+    const diffuse = !needsSH ? new Float32Array(3 * width * height)
+      : base ? baseAlong(base, latLongDirections(width), own) : shToLatLong(sh.coefficients, sh.bands, width);
     const lights = specular && needsLights ? cubeToLatLong(specular.cube, width, specular.rotation) : new Float32Array(diffuse.length);
     const image = (data: Float32Array): RGBImage => ({ width, height, data });
     const images: EnvironmentImage[] = [];
-    if (wanted('environment')) images.push(named('environment', '', image(sum(diffuse, lights))));
+    const environment = sum(diffuse, lights);
+    if (wanted('environment')) images.push(named('environment', '', image(environment)));
     if (wanted('diffuse')) images.push(named('diffuse', '', image(diffuse)));
     if (wanted('specular')) images.push(named('specular', '', image(lights)));
-    if (wantsCorrection) images.push(named('correction', '', image(sum(shPart, lights))));
+    if (wantsCorrection) images.push(named('correction', '', image(difference(environment, baseAlong(base, latLongDirections(width), own, false)))));
     return images;
   }
   const size = specular ? specular.cube.size : sizes.faceSize ?? BARE_FACE_SIZE;
   if (!Number.isInteger(size) || size < 1) throw new RangeError(`export: cube face size must be a whole number ≥ 1, got ${size}`);
-  const shPart = needsSH ? shToCube(shCoefficients, sh.bands, size) : createCubeMap(size);
-  const diffuse = base && needsSH && only !== 'correction' ? { size, data: clampedSum(baseAlong(base, cubeTexelDirections(size)), shPart.data) } : shPart;
+  const diffuse = !needsSH ? createCubeMap(size)
+    : base ? { size, data: baseAlong(base, cubeTexelDirections(size), false) } : shToCube(sh.coefficients, sh.bands, size);
   const lights = !specular || !needsLights ? createCubeMap(size)
     : isIdentityQuaternion(specular.rotation) ? specular.cube : rotateCube(specular.cube, specular.rotation);
   const cubes: [EnvironmentPart, CubeMap][] = [];
   if (wanted('environment')) cubes.push(['environment', { size, data: sum(diffuse.data, lights.data) }]);
   if (wanted('diffuse')) cubes.push(['diffuse', diffuse]);
   if (wanted('specular')) cubes.push(['specular', lights]);
-  if (wantsCorrection) cubes.push(['correction', { size, data: sum(shPart.data, lights.data) }]);
+  if (wantsCorrection) {
+    cubes.push(['correction', { size, data: difference(sum(diffuse.data, lights.data), baseAlong(base, cubeTexelDirections(size), false, false)) }]);
+  }
   if (layout === 'cross') return cubes.map(([part, cube]) => named(part, '-cross', cubeToVerticalCross(cube)));
   if (layout === 'faces') return cubes.flatMap(([part, cube]) => cubeFaceImages(cube, 'three').map(({ name, image }) => named(part, `-${name}`, image)));
   throw new RangeError(`export: layout must be one of ${ENVIRONMENT_LAYOUTS.join(', ')}, got ${String(layout)}`);

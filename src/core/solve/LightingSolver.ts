@@ -33,11 +33,10 @@ export interface SolveOptions {
   /** Adapt the band count to the rank of the painted data (else use maxBands). */
   adaptive: boolean;
   /**
-   * With nonNegative: how far below zero the light may go at each constraint direction, per
-   * channel (3·m values, channel-major, each ≥ 0; m = NON_NEGATIVITY_DIRECTION_COUNT): a correction
-   * to a base light may take away what the base has there (BaseEnvironment.ts). Default 0.
+   * With nonNegative: the least the solved function may be at each constraint direction (≤ 0;
+   * default 0). A gain correction g = 1 + γ to a base light solves for γ ≥ −1 (BaseEnvironment.ts).
    */
-  darkening?: Float64Array;
+  floor?: number;
 }
 
 export interface SolveResult {
@@ -63,7 +62,9 @@ export class LightingSolver {
 
   /** Solves all three channels; warm-starts from the previous call's active sets when n and bands agree. */
   solve(ne: NormalEquations, options: SolveOptions): SolveResult {
-    const { maxBands, nonNegative, adaptive, darkening } = options;
+    const { maxBands, nonNegative, adaptive } = options;
+    const floor = options.floor ?? 0;
+    if (!(floor <= 0)) throw new RangeError(`solve: floor must be ≤ 0, got ${floor}`);
     if (!Number.isInteger(maxBands) || maxBands < 1 || maxBands > MAX_SH_BANDS) {
       throw new RangeError(`solve: maxBands must be an integer 1…${MAX_SH_BANDS}, got ${maxBands}`);
     }
@@ -114,8 +115,7 @@ export class LightingSolver {
       if (!choleskyFactor(Hs, k, L)) throw new Error('solve: regularised normal matrix is not positive definite');
     }
     const constraints = nonNegative ? constraintMatrix(bands) : undefined;
-    if (darkening && constraints && darkening.length !== 3 * constraints.m) throw new RangeError(`solve: darkening needs ${3 * constraints.m} values, got ${darkening.length}`);
-    const lower = darkening && constraints ? new Float64Array(constraints.m) : undefined;
+    const lower = floor < 0 && constraints ? new Float64Array(constraints.m) : undefined;
 
     for (let c = 0; c < 3; c++) {
       let scaleG = 0;
@@ -124,7 +124,7 @@ export class LightingSolver {
       for (let i = 0; i < k; i++) g[i] = rhs[c * n + i] / scaleG;
       if (qp && constraints) {
         // (x is the answer × scaleH / scaleG: so are its bounds)
-        if (lower) for (let j = 0; j < constraints.m; j++) lower[j] = -Math.max(0, darkening![c * constraints.m + j]) * (scaleH / scaleG);
+        lower?.fill(floor * (scaleH / scaleG));
         const result = qp.solve(g, constraints.A, constraints.m, { warmStart: this.warmActive[c], rowNorm: constraints.rowNorm, lower });
         iterations += result.iterations;
         this.warmActive[c] = result.active;
