@@ -13,7 +13,7 @@ import { fileURLToPath } from 'node:url';
 import { parseOBJ } from '../src/core/mesh/obj.ts';
 import { computeTransfer } from '../src/core/prt/computeTransfer.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
-import { readLightingFile, readRadianceFile } from '../src/core/formats/outputFiles.ts';
+import { readLightingFile, readRadianceFile, readShadingFile } from '../src/core/formats/outputFiles.ts';
 import { projectLatLong } from '../src/core/sh/latlong.ts';
 import { readPixelsWithOiio } from './environmentRenderer.ts';
 import { requireOiiotool } from './requiredTool.ts';
@@ -117,6 +117,36 @@ describe('a captured HDRI as the base', () => {
     console.log(`darkening stroke on the base: painted ${before.toFixed(4)} → ${after.toFixed(4)}`);
     expect(after).toBeLessThan(0.5 * before);
     checkNonNegative(r.out, 'dark');
+  });
+
+  it('a specular stroke on the base: from its eye the highlight is the paint, over the base\'s own highlight and diffuse', () => {
+    const eye = [0, 2, 4];
+    const shine = { specular: [0.5, 0.5, 0.5], shininess: 50 };
+    const material = { albedo: ALBEDO, ...shine };
+    const shade = (name: string, strokes: unknown[]) => {
+      const r = solve(name, strokes, { material });
+      expect(r.status, r.stderr).toBe(0);
+      const view = join(dir, `${name}-view.json`);
+      const shaded = run(['shade', r.path, '--eye', eye.join(','), '--out', view]);
+      expect(shaded.status, shaded.stderr).toBe(0);
+      const total = readShadingFile(readFileSync(view, 'utf8')).radiance, diffuse = readRadianceFile(readFileSync(join(r.out, 'radiance.json'), 'utf8')).radiance;
+      return (v: number, c: number) => total[3 * v + c] - diffuse[3 * v + c];
+    };
+    // The base's own highlight where the stroke goes (vertices facing the eye's mirror), then paint brighter.
+    const bare = shade('shine-bare', []);
+    const facing = Array.from({ length: V }, (_, v) => v).filter((v) => {
+      const p = [0, 1, 2].map((k) => mesh.positions[3 * v + k]), nrm = [0, 1, 2].map((k) => mesh.normals[3 * v + k]);
+      const toEye = [0, 1, 2].map((k) => eye[k] - p[k]), len = Math.hypot(...toEye);
+      return (nrm[0] * toEye[0] + nrm[1] * toEye[1] + nrm[2] * toEye[2]) / len > 0.5;
+    }).sort((a, b) => bare(b, 1) - bare(a, 1)).slice(0, 6); // where the base's highlight is brightest
+    expect(facing.length).toBeGreaterThan(2);
+    const before = [0, 1, 2].map((c) => facing.reduce((s, v) => s + bare(v, c), 0) / facing.length);
+    expect(before[1]).toBeGreaterThan(0.2); // (a highlight the solve must count, not a dark corner)
+    const paint = before.map((b) => 1.5 * b + 0.5);
+    const painted = shade('shine', [{ id: 'shine', kind: 'specular', color: paint, eye, vertices: facing }]);
+    const after = [0, 1, 2].map((c) => facing.reduce((s, v) => s + painted(v, c), 0) / facing.length);
+    console.log(`highlight on the base from the stroke's eye: the base's ${before.map((x) => x.toFixed(3))}, painted ${paint.map((x) => x.toFixed(3))}, shown ${after.map((x) => x.toFixed(3))}`);
+    for (let c = 0; c < 3; c++) expect(Math.abs(after[c] - paint[c])).toBeLessThan(0.1 * paint[c]);
   });
 
   it('refuses a map that is not a lat-long, a cut HDR and a missing file by name, exit 2', () => {

@@ -2,7 +2,7 @@
 // outgoing radiance towards the eye — the diffuse radiance (view-independent) plus the specular
 // radiance reflected towards the eye from the designed environment, as the viewport shades it
 // (src/core/specular/specularShading.ts): the lights' cube, and with a coupled solve the lobe's
-// view of the environment's SH part too.
+// view of the environment's SH part too, and a base environment's own map prefiltered for the lobe.
 
 import type { Vec3 } from '../core/math/geometry.ts';
 import { shadingFile } from '../core/formats/outputFiles.ts';
@@ -16,7 +16,7 @@ export async function shadeCommand(sessionPath: string, eye: Vec3, outFile: stri
   const input = await loadDesignInput(sessionPath);
   checkSupported(input);
   const { radiance: diffuse, specular } = await runDesign(input);
-  const radiance = specularRadianceFromSources(input.mesh, specular.sources, specular.material, eye, specular.rotation, specular.glossy);
+  const radiance = specularRadianceFromSources(input.mesh, specular.sources, specular.material, eye, specular.rotation, specular.glossy, specular.base);
   for (let k = 0; k < radiance.length; k++) radiance[k] += diffuse[k];
   await writeOutputFile(outFile, jsonText(shadingFile(eye, radiance)));
   note(`wrote ${outFile} (${radiance.length / 3} vertices)`);

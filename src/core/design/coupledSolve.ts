@@ -31,8 +31,9 @@
 // C₀, γ the gain field's (g = 1 + γ): the diffuse equations are those of the correction
 // (DiffuseDesign.correctionEquations, with its least-change prior), each QP step solves in γ (gainField.ts: H → Γ H Γ on the SH
 // block), γ ≥ −1 on the constraint directions, all bands kept; with no diffuse paint γ = 0. The
-// highlights see the base through its SH projection (the lobe's view of C₀ + c: the base's detail
-// beyond 8 bands is not in them yet). The SH part returned is C₀ + c, and the gain with it.
+// highlights see the base's own map prefiltered for the lobe (baseHighlight.ts) and the
+// correction through the lobe's view of c (its detail beyond the bands is not in them). The SH
+// part returned is C₀ + c, and the gain with it.
 
 import type { SolverSettings } from '../formats/Session.ts';
 import type { Quaternion } from '../math/geometry.ts';
@@ -44,7 +45,7 @@ import { rotateLighting } from './lightingRotation.ts';
 import type { SpecularDesign, SpecularCells, SpecularCellSystem, SpecularCoupling } from '../specular/SpecularDesign.ts';
 import type { SpecularLighting } from '../specular/SpecularLighting.ts';
 import type { LightSpread } from '../specular/lightSpread.ts';
-import { lobeKernel } from '../specular/specularLobe.ts';
+import { lobeKernel, type LobeKernel } from '../specular/specularLobe.ts';
 import { lobeBandFactors, lobeViewOfSH } from '../specular/lobeBandFactors.ts';
 import { LightingSolver, RIDGE } from '../solve/LightingSolver.ts';
 import { DualActiveSetQP } from '../solve/activeSetQP.ts';
@@ -54,6 +55,8 @@ import { adaptiveBands, numericalRank } from '../solve/adaptiveBands.ts';
 import { choleskyFactor } from '../solve/cholesky.ts';
 import { evalSH } from '../sh/basis.ts';
 import { congruence, gramBlock, gramTimes } from '../environment/gainField.ts';
+import { baseSpecularSources } from '../environment/baseHighlight.ts';
+import { prefilteredRadiance, type SpecularSources } from '../specular/specularSources.ts';
 import type { SpecularMaterial } from '../specular/SpecularMaterial.ts';
 
 /** A full solve stops when a round lowers E by less than this fraction of E (or of E's scale). */
@@ -97,8 +100,9 @@ interface Problem {
   albedo: readonly number[];
   ks: readonly number[];
   settings: SolverSettings;
-  /** The base's SH light C₀ (design frame, ≥ n coefficients), which c corrects; null without a base. */
-  baseSH: Float64Array | null;
+  /** The base's map as the lobe's sources (baseHighlight.ts, design frame); null without a base. */
+  baseSources: SpecularSources | null;
+  kernel: LobeKernel;
   /** Γ per channel at n coefficients (gainField.ts); null without a base. */
   grams: Float64Array[] | null;
 }
@@ -128,7 +132,7 @@ export class CoupledSolver {
     const base = diffuse.base;
     const ne = diffuse.correctionEquations(settings) ?? diffuse.normalEquations(settings);
     const n = ne.n, bands = Math.round(Math.sqrt(n));
-    const problem: Problem = { ne, n, bands, factors: lobeBandFactors(lobeKernel(material), bands), albedo: diffuse.surfaceAlbedo, ks: material.specular, settings, baseSH: base?.sh ?? null, grams: base ? [0, 1, 2].map((ch) => gramBlock(base, ch, n)) : null };
+    const problem: Problem = { ne, n, bands, factors: lobeBandFactors(lobeKernel(material), bands), albedo: diffuse.surfaceAlbedo, ks: material.specular, settings, baseSources: base ? baseSpecularSources(base, material) : null, kernel: lobeKernel(material), grams: base ? [0, 1, 2].map((ch) => gramBlock(base, ch, n)) : null };
     this.gain = new Float64Array(3 * n);
     const fixedSH = ne.rows === 0;
     let c = warm && this.sh?.length === 3 * n ? this.sh : null;
@@ -175,8 +179,8 @@ export class CoupledSolver {
     const turn = (l: DesignLighting) => (isIdentityQuaternion(rotation) ? l : rotateLighting(l, rotation));
     // The highlight sees the SH part too: its lobe view, K̂ₗ cᵢ, rides with the lights (design frame).
     const glossy = new Float64Array(3 * n);
-    for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) for (let ch = 0; ch < 3; ch++) glossy[3 * i + ch] = problem.factors[l] * shPart.coefficients[3 * i + ch];
-    const specularLighting: SpecularLighting = { ...lighting!, glossy: { bands, coefficients: glossy } };
+    for (let l = 0, i = 0; l < bands; l++) for (; i < (l + 1) * (l + 1); i++) for (let ch = 0; ch < 3; ch++) glossy[3 * i + ch] = problem.factors[l] * c[3 * i + ch];
+    const specularLighting: SpecularLighting = { ...lighting!, glossy: { bands, coefficients: glossy }, ...(problem.baseSources ? { base: problem.baseSources } : {}) };
     const gain = base ? { gain: { bands, coefficients: this.gain.slice() } } : {};
     return { sh: turn(shPart), diffuse: turn({ bands, coefficients: total }), specular: specularLighting, rounds, converged, objective, ...gain };
   }
@@ -191,8 +195,11 @@ export class CoupledSolver {
   private coupling(problem: Problem, cells: SpecularCells, projections: Float64Array, c: Float64Array, F: Float64Array | null): SpecularCoupling {
     const { ne, n, bands, factors, albedo, ks } = problem, count = cells.count;
     const given = new Float64Array(3 * count);
-    const seen = withBase(problem, c);
-    lobeViewOfSH(factors, seen, bands, cells.directions, count, given);
+    const givenAt = (directions: Float64Array, points: number, out: Float64Array) => {
+      lobeViewOfSH(factors, c, bands, directions, points, out);
+      addBaseHighlight(problem, directions, points, out);
+    };
+    givenAt(cells.directions, count, given);
     const gram: SpecularCoupling['gram'] = [null, null, null];
     if (F) {
       for (let ch = 0; ch < 3; ch++) {
@@ -221,7 +228,7 @@ export class CoupledSolver {
     }
     return {
       given,
-      givenAt: (directions, points, out) => lobeViewOfSH(factors, seen, bands, directions, points, out),
+      givenAt,
       gram,
     };
   }
@@ -232,7 +239,7 @@ export class CoupledSolver {
     const rows = unitRows(system, problem.factors, problem.bands, n);
     const used = bandsToUse(problem, rows, count);
     const lightsSH = lightsProjection(lights, n);
-    const baseSeen = seenOfBase(problem, rows, count);
+    const baseSeen = seenOfBase(problem, system);
     const c = new Float64Array(3 * n);
     for (let ch = 0; ch < 3; ch++) {
       const a2 = albedo[ch] * albedo[ch], k2 = ks[ch] * ks[ch];
@@ -316,7 +323,7 @@ export class CoupledSolver {
     }
     const { A: directions, m } = constraintMatrix(used);
     const c = new Float64Array(3 * n), w = new Float64Array(3 * count);
-    const baseSeen = seenOfBase(problem, G, count);
+    const baseSeen = seenOfBase(problem, system);
     for (let ch = 0; ch < 3; ch++) {
       const a2 = albedo[ch] * albedo[ch], k2 = ks[ch] * ks[ch];
       const kw = ks[ch] > 0 ? k : 0, N = nc + kw; // no highlight in this channel: no lights in it either
@@ -354,7 +361,8 @@ export class CoupledSolver {
   private objective(problem: Problem, c: Float64Array, lights: LightState): number {
     const { ne, n, albedo, ks } = problem, { system } = lights, count = system.count;
     const given = new Float64Array(3 * count);
-    lobeViewOfSH(problem.factors, withBase(problem, c), problem.bands, system.directions, count, given);
+    lobeViewOfSH(problem.factors, c, problem.bands, system.directions, count, given);
+    addBaseHighlight(problem, system.directions, count, given);
     const x = lightsProjection(lights, n);
     for (let k = 0; k < 3 * n; k++) x[k] += c[k];
     let total = 0;
@@ -381,22 +389,22 @@ export class CoupledSolver {
   }
 }
 
-/** c + C₀ (the SH light the highlights see), or c itself without a base. */
-function withBase(problem: Problem, c: Float64Array): Float64Array {
-  const { baseSH, n } = problem;
-  if (!baseSH) return c;
-  const out = c.slice();
-  for (let k = 0; k < 3 * n; k++) out[k] += baseSH[k];
-  return out;
+/** out += the base's own highlight (its map prefiltered for the lobe) along each of `count` directions. */
+function addBaseHighlight(problem: Problem, directions: Float64Array, count: number, out: Float64Array): void {
+  const sources = problem.baseSources;
+  if (!sources) return;
+  const value = new Float64Array(3);
+  for (let p = 0; p < count; p++) {
+    prefilteredRadiance(sources, problem.kernel, directions[3 * p], directions[3 * p + 1], directions[3 * p + 2], value);
+    for (let ch = 0; ch < 3; ch++) out[3 * p + ch] += value[ch];
+  }
 }
 
-/** Per unit and channel, row_p · C₀: the unit's highlight from the base (× √W_p, as its rows), zero without a base. */
-function seenOfBase(problem: Problem, rows: Float64Array, count: number): Float64Array {
-  const { baseSH, n } = problem, out = new Float64Array(3 * count);
-  if (!baseSH) return out;
-  for (let p = 0; p < count; p++) {
-    for (let i = 0; i < n; i++) for (let ch = 0; ch < 3; ch++) out[3 * p + ch] += rows[p * n + i] * baseSH[3 * i + ch];
-  }
+/** Per unit and channel, √W_p × the base's highlight at its mirror centroid (as the units' rows weigh it); zero without a base. */
+function seenOfBase(problem: Problem, units: SpecularCells): Float64Array {
+  const out = new Float64Array(3 * units.count);
+  addBaseHighlight(problem, units.directions, units.count, out);
+  for (let p = 0; p < units.count; p++) for (let ch = 0; ch < 3; ch++) out[3 * p + ch] *= units.roots[p];
   return out;
 }
 

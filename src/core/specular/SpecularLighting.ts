@@ -41,4 +41,9 @@ export interface SpecularLighting {
    * adds Σᵢ glossyᵢ Yᵢ(r_d) to the sources' sum. Absent: the lights alone.
    */
   glossy?: GlossySH;
+  /**
+   * A base environment's own highlight: its map's sources for the lobe (baseHighlight.ts, design
+   * frame), summed as the lights' are. Absent: no base.
+   */
+  base?: SpecularSources;
 }
