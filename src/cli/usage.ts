@@ -12,13 +12,15 @@ Commands:
             environment.hdr  the whole environment as a lat-long Radiance HDR, W × W/2
             diffuse.hdr      its diffuse part
             specular.hdr     its specular part
+            correction.exr   with a base "environment": the environment less the base
             lighting-three.js, lighting.glsl, lighting-unity.cs   the SH for engines
             blender-world.py the world for Blender (Light Path routing for two maps)
   shade   Write each vertex's outgoing radiance towards the eye position X,Y,Z as JSON.
 
 Options:
   --out DIR | FILE.json  where to write (directories are created)
-  --width W              width of the lat-long images, an even number (default 512)
+  --width W              width of the lat-long images, an even number (default 512,
+                         or the base environment's width)
   --format LIST          also write the images as exr (32-bit float) and/or exr-half
                          (16-bit, clamped at 65504): e.g. --format hdr,exr,exr-half
   --layout LIST          also write them as a vertical cross (NAME-cross) and/or six
