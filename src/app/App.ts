@@ -12,6 +12,7 @@ import type { SurfaceHit } from '../render/SurfacePicker.ts';
 import { Viewport } from '../render/Viewport.ts';
 import { bindCommands } from './commands.ts';
 import { Backdrop } from './Backdrop.ts';
+import { CapturedEnvironment } from './CapturedEnvironment.ts';
 import { ColorPicking } from './ColorPicking.ts';
 import { ShadowCatching } from './ShadowCatching.ts';
 import { DEFAULT_FOV } from '../core/formats/Session.ts';
@@ -69,6 +70,7 @@ export class App {
   private readonly rotationControl: RotationController;
   private readonly files: FileActions;
   private readonly backdrop: Backdrop;
+  private readonly capturedEnvironment: CapturedEnvironment;
   private readonly colorPicking: ColorPicking;
   private readonly shadowCatching: ShadowCatching;
   private readonly exports: ExportActions;
@@ -111,6 +113,7 @@ export class App {
         if (this.tools.tool !== 'select') this.tools.set('select');
       },
     });
+    this.capturedEnvironment = new CapturedEnvironment({ status, controls: ui, state, commit });
     this.backdrop = new Backdrop({
       status, viewport, controls: ui, state, commit,
       viewChanged: (fieldOfView, locked) => {
@@ -183,6 +186,7 @@ export class App {
       this.specularPanel.showSession(shown.session);
       this.panel.showModel(shown.model);
       this.backdrop.show(shown);
+      this.capturedEnvironment.show(shown);
       this.shadowCatching?.show(shown);
       this.pathTracedControls.show();
       this.selection.follow(shown);

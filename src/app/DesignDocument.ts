@@ -10,7 +10,7 @@
 
 import type { GroundSettings, Material, Session, SolverSettings, Stroke, TransferSettings } from '../core/formats/Session.ts';
 import type { Quaternion } from '../core/math/geometry.ts';
-import type { DesignState, LoadedPlate } from './DesignState.ts';
+import type { DesignState, LoadedEnvironment, LoadedPlate } from './DesignState.ts';
 import { History } from './History.ts';
 import { DEFAULT_SPECULAR_FACE_SIZE } from '../core/specular/SpecularMaterial.ts';
 
@@ -30,6 +30,8 @@ export type DesignEdit =
   | { kind: 'specularFaceSize'; faceSize: number }
   /** A photograph behind the model (null: none), at `exposure` EV (session `background`). */
   | { kind: 'background'; plate: LoadedPlate | null; exposure: number }
+  /** A captured environment as the base light (null: none; session `environment`). */
+  | { kind: 'environment'; environment: LoadedEnvironment | null }
   /** The shadow catcher's ground: on or off, its height and tilt (session `ground`). */
   | { kind: 'ground'; ground: GroundSettings }
   /** Another model, or a session opened from a file: the whole state at once. */
@@ -120,6 +122,20 @@ export function applyEdit(state: DesignState, edit: DesignEdit): DesignState {
       // (the fields kept from loading stay with the same photograph)
       const kept = session.background?.image === plate.ref ? session.background : {};
       next.session.background = { ...kept, image: plate.ref, exposure };
+      return next;
+    }
+    case 'environment': {
+      const { environment } = edit;
+      if (environment === (state.environment ?? null)) return state;
+      const next: DesignState = { ...state, session: { ...session } };
+      delete next.environment;
+      if (!environment) {
+        delete next.session.environment;
+        return next;
+      }
+      next.environment = environment;
+      const kept = session.environment?.image === environment.ref ? session.environment : { strength: 1 };
+      next.session.environment = { ...kept, image: environment.ref };
       return next;
     }
     case 'ground': {

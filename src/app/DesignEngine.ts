@@ -99,6 +99,8 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
    * which the model and the corner sphere show; the exported map holds this and the lights.
    */
   frameSH: DesignLighting = this.lighting;
+  /** Over a base environment, the solved gain correction γ in the design's frame (BaseEnvironment.ts); else null. */
+  frameGain: DesignLighting | null = null;
   private readonly coupled = new CoupledSolver();
   /** Id of the stroke being painted (any kind), or null. */
   private liveStroke: string | null = null;
@@ -183,8 +185,10 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
     }
     if (this.design) {
       this.design.setAlbedo(next.session.material.albedo);
+      // A new base light is a new starting point: solved now, whatever the update mode.
+      const rebased = this.setBase(next);
       if (fresh || !previous || previous.session.strokes !== next.session.strokes) this.setDesignStrokes(next.session.strokes);
-      if (options.solve || fresh) this.solve();
+      if (options.solve || fresh || rebased) this.solve();
       else {
         // Deferred mode: a rotation is shown at once (it needs no solve); other changes wait.
         if (!previous || previous.session.rotation !== next.session.rotation) this.showRotation(next.session.rotation);
@@ -288,6 +292,7 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
       try {
         this.frameLighting = this.design.solve(state.session.solver, IDENTITY_QUATERNION as Quaternion);
         this.frameSH = this.frameLighting;
+        this.frameGain = this.design.gain;
         this.lighting = rotated(this.frameLighting, state.session.rotation);
       } catch (error) {
         this.emit('failed', { step: 'solve', message: (error as Error).message });
@@ -325,6 +330,7 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
     const { coupled, milliseconds } = report;
     this.frameLighting = coupled.diffuse;
     this.frameSH = coupled.sh;
+    this.frameGain = coupled.gain ?? null;
     this.lighting = rotated(this.frameLighting, state.session.rotation);
     this.specularLighting = coupled.specular;
     this.display.showSpecular(coupled.specular, this.liveSpecular !== null || this.livePreview || live);
@@ -345,6 +351,7 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
     return {
       sh: state ? rotated(this.frameSH, state.session.rotation) : this.lighting,
       specular: lights ? { cube: lights.cube, rotation: lights.rotation } : null,
+      base: baseParts(state, this.frameGain),
     };
   }
 
@@ -353,15 +360,15 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
    * the lights — solved from scratch (as the command line solves it, light for light) unless the
    * shown light is out of date (deferred mode), when the shown one is exported. Rotation applied.
    */
-  exportLighting(): { sh: DesignLighting; diffuse: DesignLighting; specular: SpecularLighting | null } {
+  exportLighting(): { sh: DesignLighting; diffuse: DesignLighting; specular: SpecularLighting | null; base: EnvironmentParts['base'] } {
     const state = this.state;
-    const shown = { sh: state ? rotated(this.frameSH, state.session.rotation) : this.lighting, diffuse: this.lighting, specular: this.specularLighting };
+    const shown = { sh: state ? rotated(this.frameSH, state.session.rotation) : this.lighting, diffuse: this.lighting, specular: this.specularLighting, base: baseParts(state, this.frameGain) };
     if (this.stale || !state || !this.design) return shown;
     if (this.isCoupled()) {
       const report = this.specular.solveCoupled(this.coupled, this.design, state.session.solver, state.session.rotation, { exact: true });
       if (!report) return shown;
       const { coupled } = report;
-      return { sh: rotated(coupled.sh, state.session.rotation), diffuse: rotated(coupled.diffuse, state.session.rotation), specular: coupled.specular };
+      return { sh: rotated(coupled.sh, state.session.rotation), diffuse: rotated(coupled.diffuse, state.session.rotation), specular: coupled.specular, base: baseParts(state, coupled.gain ?? null) };
     }
     return { ...shown, specular: this.specular.solve(state.session.rotation, { exact: true })?.lighting ?? this.specularLighting };
   }
@@ -421,9 +428,19 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
     this.specular.setStrokes(this.visible);
   }
 
+  /** Gives the design the base light `state` has (BaseEnvironment.ts); returns whether it changed. */
+  private setBase(state: DesignState): boolean {
+    const base = state.environment?.base ?? null;
+    if (!this.design || this.design.base === base) return false;
+    this.design.setBase(base);
+    this.coupled.reset();
+    return true;
+  }
+
   private setDesign(design: DiffuseDesign | null, transfer: TransferFor | null = null): void {
     const was = this.design !== null;
     this.design = design;
+    if (design && this.state) this.setBase(this.state);
     this.designTransfer = design ? transfer : null;
     if (was !== (design !== null)) this.emit('ready', design !== null);
   }
@@ -450,11 +467,18 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
   }
 }
 
+/** Export's base part: the base map with the gain solved over it, turned by the session rotation (null without a base). */
+function baseParts(state: DesignState | null, gain: DesignLighting | null): EnvironmentParts['base'] {
+  const base = state?.environment?.base;
+  if (!base || !state) return null;
+  return { image: base.image, gain: gain ?? { bands: 1, coefficients: new Float64Array(3) }, rotation: state.session.rotation };
+}
+
 function rotated(lighting: DesignLighting, rotation: Quaternion): DesignLighting {
   return isIdentityQuaternion(rotation) ? lighting : rotateLighting(lighting, rotation);
 }
 
 /** Whether two sessions differ in nothing the solve reads but the rotation. */
 function onlyRotationDiffers(a: Session, b: Session): boolean {
-  return a.strokes === b.strokes && a.material === b.material && a.solver === b.solver && a.transfer === b.transfer && a.extra === b.extra;
+  return a.strokes === b.strokes && a.material === b.material && a.solver === b.solver && a.transfer === b.transfer && a.extra === b.extra && a.environment === b.environment;
 }

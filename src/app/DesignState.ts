@@ -6,6 +6,7 @@ import type { TriangleMesh } from '../core/mesh/TriangleMesh.ts';
 import type { TransferOptions } from '../core/prt/transferOptions.ts';
 import type { StoredModel } from './autosave.ts';
 import type { RGBImage } from '../core/specular/cubeLayouts.ts';
+import type { BaseEnvironment } from '../core/environment/BaseEnvironment.ts';
 
 export interface LoadedModel {
   /** "builtin:NAME", or the file name it was read from (the session's `mesh` may be a path to it). */
@@ -27,11 +28,23 @@ export interface LoadedPlate {
   file?: { name: string; bytes: Uint8Array };
 }
 
+/** A captured environment that is the design's base light (session `environment`), read. */
+export interface LoadedEnvironment {
+  /** The file name it was read from (the session's `environment.image`). */
+  ref: string;
+  /** At the session's `environment.strength`. */
+  base: BaseEnvironment;
+  /** The file it was read from (for autosave). */
+  file?: { name: string; bytes: Uint8Array };
+}
+
 export interface DesignState {
   model: LoadedModel;
   session: Session;
   /** The plate session.background names, once its file is open (absent: none, or not opened yet). */
   plate?: LoadedPlate;
+  /** The base light session.environment names, once its file is open (absent: none, or not opened yet). */
+  environment?: LoadedEnvironment;
 }
 
 /** The transfer a state needs: computed at the solver's largest band count. */

@@ -43,12 +43,12 @@ export class ExportActions {
     const format = (IMAGE_FORMATS as readonly string[]).includes(controls.exportFormat.value) ? controls.exportFormat.value as ImageFormat : 'hdr';
     status.show(`Exporting the environment (${FORMAT_NAME[format]}${layout === 'latlong' ? '' : `, with the ${layout === 'cross' ? 'vertical cross' : 'six faces'}`})…`);
     try {
-      const { sh, diffuse, specular } = engine.exportLighting();
+      const { sh, diffuse, specular, base } = engine.exportLighting();
       const state = this.host.state();
       const coupled = state ? isCoupled(state.session.solver) : true;
       const packaging = controls.exportPackaging.value === 'files' ? 'files' : 'zip';
       const design = state ? modelName(state.model.ref) : 'design';
-      const { files, clamped } = await environmentFiles({ sh, diffuse }, specular, { width: EXPORT_WIDTH, layout, format, coupled, packaging, design });
+      const { files, clamped } = await environmentFiles({ sh, diffuse, base }, specular, { width: EXPORT_WIDTH, layout, format, coupled, packaging, design });
       downloadAll(files);
       const lights = specular?.lightCount ?? 0;
       const images = files.filter((f) => f.type.startsWith('image/')).length;
@@ -65,8 +65,8 @@ export class ExportActions {
 
   /** The environment as Export writes it (environment.hdr's pixels), for the path-traced preview. */
   exportedEnvironment(): RGBImage {
-    const { sh, specular } = this.host.engine.exportLighting();
-    const parts = { sh, specular: specular ? { cube: specular.cube, rotation: specular.rotation } : null };
+    const { sh, specular, base } = this.host.engine.exportLighting();
+    const parts = { sh, specular: specular ? { cube: specular.cube, rotation: specular.rotation } : null, base };
     return environmentImages(parts, 'latlong', { width: EXPORT_WIDTH }, 'environment')[0].image;
   }
 

@@ -6,12 +6,14 @@
 // two designs' exports do not overwrite each other in a downloads folder); or, on request, as
 // separate files with the cube layout's images in one zip (environment-cross.zip,
 // environment-faces.zip) — a browser lets a page start about ten downloads at once, and six faces
-// of three parts are eighteen.
+// of three parts are eighteen. Over a base environment the maps are at the base's width, the
+// base's own map times the gain in them, and correction.exr (float, whatever the format: it is
+// negative where the design darkens) beside them.
 
 import { lightingFile } from '../core/formats/outputFiles.ts';
 import type { DesignLighting } from '../core/design/DesignLighting.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
-import { environmentImages, type EnvironmentLayout } from '../core/export/environmentImages.ts';
+import { environmentImages, type EnvironmentLayout, type EnvironmentParts } from '../core/export/environmentImages.ts';
 import { encodeImageAsync, halfOverflowCount, imageFileName, type ImageFormat } from '../core/export/imageFiles.ts';
 import { hostFiles } from '../core/export/hostFiles.ts';
 import { zipSync } from 'fflate';
@@ -59,15 +61,17 @@ const textFile = (name: string, text: string, type: string): OutputFile =>
  * diffuse light (lighting.json and the snippets; the same lighting unless the solve is coupled,
  * when it adds the lights' SH projection). `clamped`: channel values a half-float file clamped.
  */
-export async function environmentFiles(parts: { sh: DesignLighting; diffuse: DesignLighting }, specular: SpecularLighting | null, choice: ExportChoice): Promise<{ files: OutputFile[]; clamped: number }> {
-  const environment = { sh: parts.sh, specular: specular ? { cube: specular.cube, rotation: specular.rotation } : null };
+export async function environmentFiles(parts: { sh: DesignLighting; diffuse: DesignLighting; base?: EnvironmentParts['base'] }, specular: SpecularLighting | null, choice: ExportChoice): Promise<{ files: OutputFile[]; clamped: number }> {
+  const environment = { sh: parts.sh, specular: specular ? { cube: specular.cube, rotation: specular.rotation } : null, base: parts.base ?? null };
+  const width = parts.base ? parts.base.image.width : choice.width;
   let clamped = 0;
   const images = async (layout: EnvironmentLayout): Promise<OutputFile[]> => {
     const out: OutputFile[] = [];
-    for (const { name, image } of environmentImages(environment, layout, { width: choice.width })) {
-      if (choice.format === 'exr-half') clamped += halfOverflowCount(image);
-      const bytes = await encodeImageAsync(image, choice.format);
-      out.push({ name: imageFileName(name, choice.format), bytes: bytes as Uint8Array<ArrayBuffer>, type: IMAGE_TYPE[choice.format] });
+    for (const { name, part, image } of environmentImages(environment, layout, { width })) {
+      const format = part === 'correction' ? 'exr' : choice.format;
+      if (format === 'exr-half') clamped += halfOverflowCount(image);
+      const bytes = await encodeImageAsync(image, format);
+      out.push({ name: imageFileName(name, format), bytes: bytes as Uint8Array<ArrayBuffer>, type: IMAGE_TYPE[format] });
     }
     return out;
   };

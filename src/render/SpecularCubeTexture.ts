@@ -13,6 +13,7 @@ import {
 import type { Quaternion } from '../core/math/geometry.ts';
 import type { CubeMap } from '../core/specular/CubeMap.ts';
 import type { SpecularLighting } from '../core/specular/SpecularLighting.ts';
+import { joinSources } from '../core/specular/specularSources.ts';
 import { environmentLookupMatrix } from '../core/rotation/quaternion.ts';
 import { MAX_SH_BANDS } from '../core/sh/basis.ts';
 import {
@@ -20,6 +21,11 @@ import {
 } from './specularShading.glsl.ts';
 
 export type UniformMap = Record<string, IUniform>;
+
+/** Whether a specular light shows anything: lights, the lobe's view of an SH part, or a base. */
+function hasHighlight(lighting: SpecularLighting): boolean {
+  return lighting.sources.count > 0 || lighting.glossy !== undefined || (lighting.base?.count ?? 0) > 0;
+}
 
 /** The RGB cube as six RGBA float faces (three.js removed RGB float formats). */
 export function cubeFacesRGBA(cube: CubeMap): Float32Array[] {
@@ -98,7 +104,7 @@ export class SpecularCubeTexture {
 
   /** Benchmarks: shading with the specular light (true: when there is one) or without it. */
   setShading(on: boolean): void {
-    this.on.value = on && this.lighting !== null && (this.lighting.sources.count > 0 || this.lighting.glossy !== undefined);
+    this.on.value = on && this.lighting !== null && hasHighlight(this.lighting);
   }
 
   /** Face size of the prefiltered cube now in use (0: none). */
@@ -119,7 +125,7 @@ export class SpecularCubeTexture {
   update(renderer: WebGLRenderer, lighting: SpecularLighting | null, options: { preview?: boolean } = {}): void {
     const started = performance.now();
     this.lighting = lighting;
-    const active = lighting !== null && (lighting.sources.count > 0 || lighting.glossy !== undefined);
+    const active = lighting !== null && hasHighlight(lighting);
     this.on.value = active;
     if (!lighting) return;
     this.setRotation(lighting.rotation);
@@ -151,7 +157,9 @@ export class SpecularCubeTexture {
     }
     this.target = target;
     this.uniforms.uSpecularCube.value = target.texture;
-    const packed = packSources(lighting.sources);
+    // A base environment's own sources are summed with the lights' (baseHighlight.ts).
+    const sources = lighting.base ? joinSources(lighting.sources, lighting.base) : lighting.sources;
+    const packed = packSources(sources);
     this.sourcesTexture?.dispose();
     this.sourcesTexture = new DataTexture(packed.data, packed.width, packed.height, RGBAFormat, FloatType);
     this.sourcesTexture.minFilter = this.sourcesTexture.magFilter = NearestFilter;
@@ -159,7 +167,7 @@ export class SpecularCubeTexture {
     this.sourcesTexture.needsUpdate = true;
     const p = this.prefilter.uniforms;
     p.uSources.value = this.sourcesTexture;
-    p.uSourceCount.value = lighting.sources.count;
+    p.uSourceCount.value = sources.count;
     p.uSourceWidth.value = packed.width;
     const glossy = lighting.glossy, slots = p.uGlossy.value as Vector3[];
     p.uGlossyCount.value = glossy ? glossy.bands * glossy.bands : 0;

@@ -32,7 +32,7 @@ import type { BaseEnvironment } from '../environment/BaseEnvironment.ts';
 import { congruence, gramBlock, gramTimes } from '../environment/gainField.ts';
 
 /** The least-change prior's weight beside the paint (see above): the paint is met to about this fraction. */
-const LEAST_CHANGE = 0.05;
+const LEAST_CHANGE = 0.02;
 
 export class DiffuseDesign {
   private strokes: Stroke[] = [];

@@ -145,3 +145,13 @@ export function prefilteredRadianceByQuadrature(cube: CubeMap, lobe: SpecularLob
   out[1] = g;
   out[2] = b;
 }
+
+/** Two source lists as one, summed as one (directions and powers end to end; `levelSize` the first's). */
+export function joinSources(a: SpecularSources, b: SpecularSources): SpecularSources {
+  const directions = new Float64Array(3 * (a.count + b.count)), power = new Float64Array(3 * (a.count + b.count));
+  directions.set(a.directions.subarray(0, 3 * a.count));
+  directions.set(b.directions.subarray(0, 3 * b.count), 3 * a.count);
+  power.set(a.power.subarray(0, 3 * a.count));
+  power.set(b.power.subarray(0, 3 * b.count), 3 * a.count);
+  return { levelSize: a.levelSize, count: a.count + b.count, directions, power };
+}

@@ -1,0 +1,97 @@
+// Journey 7 (a captured HDRI as the base): Open environment lights the model by the studio HDRI at
+// once; Export environment writes the base itself, at its own 1024 × 512, while nothing is
+// painted; a stroke then paints a correction the model shows, and the export is base × gain
+// beside correction.exr; Remove environment and Undo; a map that is not a lat-long is refused.
+import { readFileSync } from 'node:fs';
+import { describe, expect, test } from 'vitest';
+import type { Page } from 'playwright-core';
+import { fixturePath } from '../test/fixtures/fixturePath.ts';
+import { decodeRGBE } from '../src/core/formats/rgbe.ts';
+import { srgbToLinear } from '../src/core/color/colorPick.ts';
+import {
+  channelDistance, cornerSquare, drag, exportEnvironment, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
+  waitForSolves, withApp,
+} from './harness.ts';
+
+let page: Page;
+let errors: string[];
+withApp((app) => ({ page, errors } = app));
+
+const HDRI = 'studio_small_03_1k.hdr';
+const studio = readFileSync(fixturePath(`hdri/${HDRI}`));
+
+async function openEnvironment(name: string, buffer: Buffer): Promise<void> {
+  const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.getByRole('button', { name: 'Open environment', exact: true }).click()]);
+  await chooser.setFiles({ name, mimeType: 'image/vnd.radiance', buffer });
+}
+
+describe('a captured HDRI as the base', () => {
+  let points: [number, number][] = [];
+
+  test('Open environment lights the model by the HDRI; with nothing painted the export is the HDRI itself', async () => {
+    const corner = await cornerSquare(page);
+    const box = modelBox(await viewportGrid(page), corner);
+    points = [[box.x + 0.45 * box.w, box.y + 0.5 * box.h], [box.x + 0.6 * box.w, box.y + 0.35 * box.h], [box.x + 0.3 * box.w, box.y + 0.7 * box.h]];
+    const before = await pixelsAt(page, points);
+    const solves = await solveCount(page);
+    await openEnvironment(HDRI, studio);
+    await page.waitForFunction((name) => document.querySelector('#environment-readout')?.textContent?.startsWith(`${name}: 1024 × 512`), HDRI);
+    await waitForSolves(page, solves + 1);
+    await frames(page);
+    const lit = await pixelsAt(page, points);
+    await screenshot(page, '80-environment-base');
+    console.log(`the model under the default light ${before.join(' | ')}; under ${HDRI} ${lit.join(' | ')}`);
+    expect(Math.max(...lit.map((p, k) => channelDistance(p, before[k])))).toBeGreaterThan(10);
+    expect(await statusText(page)).toMatch(/^Environment studio_small_03_1k\.hdr, 1024 × 512: the model is lit by it/);
+
+    const { files } = await exportEnvironment(page);
+    expect(Object.keys(files)).toContain('correction.exr');
+    const exported = decodeRGBE(files['environment.hdr'], 'environment.hdr');
+    const base = decodeRGBE(new Uint8Array(studio), HDRI);
+    expect([exported.width, exported.height]).toEqual([1024, 512]);
+    expect(Buffer.compare(Buffer.from(exported.data.buffer), Buffer.from(base.data.buffer)), 'the base, bit for bit').toBe(0);
+    expect(errors).toEqual([]);
+  });
+
+  test('a stroke paints a correction: the painted place shows the paint, the export is base × gain', async () => {
+    // The diffuse paint alone (kₛ = 0): the studio's softboxes would add their highlight on top.
+    await pickColor(page, 'Specular color', '#000000');
+    await pickColor(page, 'Brush color', '#ffd8b0');
+    const solves = await solveCount(page);
+    await drag(page, line([points[0][0] - 14, points[0][1]], [points[0][0] + 14, points[0][1]], 8));
+    await waitForSolves(page, solves + 1);
+    await page.getByRole('checkbox', { name: 'Show strokes' }).uncheck();
+    await frames(page);
+    // The paint is met in the least-squares sense over the painted vertices (a smooth gain cannot
+    // make each the same): the stroke's pixels, averaged in linear light.
+    const along = line([points[0][0] - 10, points[0][1]], [points[0][0] + 10, points[0][1]], 9);
+    const shown = await pixelsAt(page, along);
+    const mean = [0, 1, 2].map((c) => shown.reduce((s, p) => s + srgbToLinear(p[c] / 255), 0) / shown.length);
+    const paint = [0xff, 0xd8, 0xb0].map((v) => srgbToLinear(v / 255));
+    await screenshot(page, '81-environment-corrected');
+    console.log(`painted #ffd8b0 over the base: ${shown.join(' | ')}; mean ${mean.map((x) => x.toFixed(3))} for ${paint.map((x) => x.toFixed(3))}`);
+    for (let c = 0; c < 3; c++) expect(Math.abs(mean[c] - paint[c])).toBeLessThan(0.15 * paint[c] + 0.01);
+    const { files } = await exportEnvironment(page);
+    const exported = decodeRGBE(files['environment.hdr'], 'environment.hdr');
+    const base = decodeRGBE(new Uint8Array(studio), HDRI);
+    let changed = 0;
+    for (let k = 0; k < base.data.length; k++) if (exported.data[k] !== base.data[k]) changed++;
+    expect(changed / base.data.length, 'the correction reaches the map').toBeGreaterThan(0.1);
+    expect(exported.data.every((v) => v >= 0)).toBe(true);
+    await page.getByRole('checkbox', { name: 'Show strokes' }).check();
+    expect(errors).toEqual([]);
+  });
+
+  test('Remove environment, Undo brings it back; a map that is not a lat-long is refused by name', async () => {
+    await page.getByRole('button', { name: 'Remove environment' }).click();
+    await page.waitForFunction(() => document.querySelector('#environment-readout')?.textContent === '');
+    await page.getByRole('button', { name: 'Undo' }).click();
+    await page.waitForFunction((name) => document.querySelector('#environment-readout')?.textContent?.startsWith(name), HDRI);
+    const header = '#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 12\n';
+    await openEnvironment('strip.hdr', Buffer.concat([Buffer.from(header), Buffer.alloc(4 * 12 * 4, 128)]));
+    await page.waitForFunction(() => /Could not open the environment/.test(document.querySelector('[role=status]')?.textContent ?? ''));
+    expect(await statusText(page)).toBe('Could not open the environment: strip.hdr: is 12 × 4: a lat-long environment is twice as wide as it is high. The design is unchanged.');
+    expect(await page.locator('#environment-readout').textContent()).toMatch(new RegExp(`^${HDRI.replace(/\./g, '\\.')}`));
+    expect(errors).toEqual([]);
+  });
+});

@@ -1,0 +1,70 @@
+// A captured HDRI as the design's base light (README, "A captured HDRI as the base"): Open
+// environment reads a lat-long .hdr or .exr and makes it the light strokes correct (one undo
+// step, session `environment`); Remove environment paints from no base again. The readout says
+// what is open, or that the design names a map not opened here yet. A file that cannot be read,
+// or is not a lat-long, changes nothing and says why.
+
+import { baseName } from './files.ts';
+import type { DesignEdit } from './DesignDocument.ts';
+import type { DesignState } from './DesignState.ts';
+import { decodeEnvironmentFile } from './environmentFiles.ts';
+import type { Controls } from './ui/dom.ts';
+import type { StatusBar } from './ui/StatusBar.ts';
+
+export interface CapturedEnvironmentHost {
+  readonly status: StatusBar;
+  readonly controls: Pick<Controls, 'openEnvironment' | 'removeEnvironment' | 'environmentFile' | 'environmentReadout'>;
+  state(): DesignState | null;
+  commit(edit: DesignEdit): Promise<void>;
+}
+
+export class CapturedEnvironment {
+  constructor(private readonly host: CapturedEnvironmentHost) {
+    const ui = host.controls;
+    ui.openEnvironment.addEventListener('click', () => ui.environmentFile.click());
+    ui.environmentFile.addEventListener('change', () => {
+      const file = ui.environmentFile.files?.[0];
+      ui.environmentFile.value = '';
+      if (file) void this.open(file);
+    });
+    ui.removeEnvironment.addEventListener('click', () => void this.remove());
+  }
+
+  /** Reads `file` as the base light, at the session's strength when it is the map the design names. */
+  async open(file: File): Promise<void> {
+    const { host } = this;
+    const current = host.state();
+    if (!current) return;
+    host.status.show(`Reading ${file.name}…`, 'busy');
+    const named = current.session.environment;
+    const strength = named && baseName(named.image).toLowerCase() === file.name.toLowerCase() ? named.strength : 1;
+    let environment;
+    try {
+      environment = await decodeEnvironmentFile(file, strength);
+    } catch (error) {
+      host.status.error(`Could not open the environment: ${(error as Error).message}. The design is unchanged.`);
+      return;
+    }
+    await host.commit({ kind: 'environment', environment });
+    const { width, height } = environment.base.image;
+    host.status.show(`Environment ${file.name}, ${width} × ${height}: the model is lit by it; strokes paint corrections to it.`);
+  }
+
+  async remove(): Promise<void> {
+    const { host } = this;
+    const current = host.state();
+    if (!current || (!current.environment && !current.session.environment)) return;
+    await host.commit({ kind: 'environment', environment: null });
+    host.status.show('Environment removed: Undo brings it back.');
+  }
+
+  /** The document's state is on screen: what the readout and Remove environment say of its base. */
+  show(state: DesignState): void {
+    const ui = this.host.controls;
+    const open = state.environment, named = state.session.environment;
+    ui.removeEnvironment.disabled = !open && !named;
+    ui.environmentReadout.textContent = open
+      ? `${open.ref}: ${open.base.image.width} × ${open.base.image.height}, strength ${named?.strength ?? 1}`
+      : named ? `The design's environment, ${baseName(named.image)}, is not open here: Open environment to light it.` : '';
+  }
+}
