@@ -10,7 +10,7 @@ import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { srgbToLinear } from '../src/core/color/colorPick.ts';
 import {
   channelDistance, cornerSquare, drag, exportEnvironment, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
-  waitForSolves, withApp,
+  waitForComputedTransfer, waitForSolves, withApp,
 } from './harness.ts';
 
 let page: Page;
@@ -92,6 +92,20 @@ describe('a captured HDRI as the base', () => {
     await page.waitForFunction(() => /Could not open the environment/.test(document.querySelector('[role=status]')?.textContent ?? ''));
     expect(await statusText(page)).toBe('Could not open the environment: strip.hdr: is 12 × 4: a lat-long environment is twice as wide as it is high. The design is unchanged.');
     expect(await page.locator('#environment-readout').textContent()).toMatch(new RegExp(`^${HDRI.replace(/\./g, '\\.')}`));
+    expect(errors).toEqual([]);
+  });
+
+  test('a reload brings the environment back with the correction; Save session names it', async () => {
+    const before = (await exportEnvironment(page)).files['environment.hdr'];
+    await page.waitForTimeout(1200); // (the autosave's debounce)
+    await page.reload();
+    await waitForComputedTransfer(page);
+    await page.waitForFunction((name) => document.querySelector('#environment-readout')?.textContent?.startsWith(`${name}: 1024 × 512`), HDRI);
+    const after = (await exportEnvironment(page)).files['environment.hdr'];
+    expect(Buffer.compare(Buffer.from(after), Buffer.from(before)), 'the same corrected environment after the reload').toBe(0);
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Save session' }).click()]);
+    const saved = JSON.parse(readFileSync((await download.path())!, 'utf8'));
+    expect(saved.environment).toEqual({ image: HDRI, strength: 1 });
     expect(errors).toEqual([]);
   });
 });

@@ -57,6 +57,13 @@ describe('recent designs', () => {
     expect(parseDesignInfo('a', JSON.stringify({ ...designs[0], plate: 7 }))).toBeNull();
   });
 
+  test('a design\'s base environment is kept as its model is, and read back with the record', () => {
+    const designs = [design('a', 1, { plate: 'plate:1', environment: 'environment:1' }), design('b', 2, {})];
+    expect(unreferencedModels(['plate:1', 'environment:1', 'environment:2'], designs)).toEqual(['environment:2']);
+    expect(parseDesignInfo('a', JSON.stringify(designs[0]))).toEqual(designs[0]);
+    expect(parseDesignInfo('a', JSON.stringify({ ...designs[0], environment: ['x'] }))).toBeNull();
+  });
+
   test('a stored record reads back as written; a malformed one is not a record', () => {
     const info = design('abc', 1_700_000_000_000, { writer: 'f00', strokes: 3, mesh: 'models/torus.obj', model: 'model:9' });
     expect(parseDesignInfo('abc', JSON.stringify(info))).toEqual(info);

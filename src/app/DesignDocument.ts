@@ -113,7 +113,8 @@ export function applyEdit(state: DesignState, edit: DesignEdit): DesignState {
     case 'background': {
       const { plate, exposure } = edit;
       if (plate === (state.plate ?? null) && (plate === null || exposure === session.background?.exposure)) return state;
-      const next: DesignState = { model: state.model, session: { ...session } };
+      const next: DesignState = { ...state, session: { ...session } };
+      delete next.plate;
       if (!plate) {
         delete next.session.background;
         return next;

@@ -73,9 +73,14 @@ export class FileActions {
       host.status.error(`Could not open the session: ${(error as Error).message}. Nothing was changed.`);
       return;
     }
-    // The photograph the session names, when it is the one open now, stays.
-    const withPlate = (state: DesignState): DesignState =>
-      current.plate && session.background && baseName(session.background.image).toLowerCase() === current.plate.ref.toLowerCase() ? { ...state, plate: current.plate } : state;
+    // The photograph and the base environment the session names, when they are the ones open now, stay.
+    const withPlate = (state: DesignState): DesignState => {
+      let kept = state;
+      if (current.plate && session.background && baseName(session.background.image).toLowerCase() === current.plate.ref.toLowerCase()) kept = { ...kept, plate: current.plate };
+      const named = session.environment, open = current.environment;
+      if (open && named && baseName(named.image).toLowerCase() === open.ref.toLowerCase() && named.strength === current.session.environment?.strength) kept = { ...kept, environment: open };
+      return kept;
+    };
     try {
       if (session.mesh.startsWith(BUILTIN_PREFIX)) await host.commit({ kind: 'replace', state: withPlate(sessionOn(session, builtinModel(session.mesh), file.name)) });
       else if (namesModel(session, current.model)) await host.commit({ kind: 'replace', state: withPlate(sessionOn(session, current.model, file.name)) });

@@ -10,7 +10,7 @@
 
 import { serializeSession } from '../core/formats/sessionFile.ts';
 import { Emitter } from './Emitter.ts';
-import type { DesignState, LoadedModel, LoadedPlate } from './DesignState.ts';
+import type { DesignState, LoadedEnvironment, LoadedModel, LoadedPlate } from './DesignState.ts';
 import type { TabPresence } from './TabPresence.ts';
 import {
   deleteModel, keepUnreadable, listDesigns, modelKeys, randomId, readDesignInfo, readDesignText, readLegacySession,
@@ -27,6 +27,8 @@ export interface DesignSlot {
   model?: string;
   /** The IndexedDB key of its background photograph. */
   plate?: string;
+  /** The IndexedDB key of its base environment's file. */
+  environment?: string;
 }
 
 export type AutosaveChannel = 'design' | 'model';
@@ -64,7 +66,8 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
   private lastText: string | null = null;
   private lastModel: LoadedModel | null = null;
   private lastPlate: LoadedPlate | null = null;
-  private readonly keys = new WeakMap<LoadedModel | LoadedPlate, string>();
+  private lastEnvironment: LoadedEnvironment | null = null;
+  private readonly keys = new WeakMap<LoadedModel | LoadedPlate | LoadedEnvironment, string>();
   private readonly broken: Record<AutosaveChannel, boolean> = { design: false, model: false };
 
   constructor(
@@ -90,12 +93,14 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
    * The state the tab opens on. `saved`: it is what the slot holds, or a fresh design not worth a
    * slot until it is changed; otherwise the first save writes it. `model`: its model's key.
    */
-  begin(state: DesignState, options: { saved: boolean; model?: string; plate?: string }): void {
+  begin(state: DesignState, options: { saved: boolean; model?: string; plate?: string; environment?: string }): void {
     if (options.model && state.model.files) this.keys.set(state.model, options.model);
     if (options.plate && state.plate?.file) this.keys.set(state.plate, options.plate);
+    if (options.environment && state.environment?.file) this.keys.set(state.environment, options.environment);
     this.lastText = options.saved ? serializeSession(state.session) : null;
     this.lastModel = options.saved ? state.model : null;
     this.lastPlate = options.saved ? (state.plate ?? null) : null;
+    this.lastEnvironment = options.saved ? (state.environment ?? null) : null;
   }
 
   /** Autosaves `state` when it differs from what is saved (and retries what failed). */
@@ -103,13 +108,17 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
     const text = serializeSession(state.session);
     const modelChanged = state.model !== this.lastModel;
     const plateChanged = (state.plate ?? null) !== this.lastPlate;
+    const environmentChanged = (state.environment ?? null) !== this.lastEnvironment;
     const model = this.modelKey(state.model);
     const plate = state.plate ? this.modelKey(state.plate) : undefined;
-    if (text !== this.lastText || modelChanged || plateChanged || this.broken.design) this.writeSlot(state, text, model, plate);
+    const environment = state.environment ? this.modelKey(state.environment) : undefined;
+    if (text !== this.lastText || modelChanged || plateChanged || environmentChanged || this.broken.design) this.writeSlot(state, text, model, plate, environment);
     if (model && (modelChanged || this.broken.model)) this.storeModel(state.model, model);
     if (plate && state.plate && (plateChanged || this.broken.model)) this.storeFiles(state.plate.ref, [state.plate.file!], plate);
+    if (environment && state.environment && (environmentChanged || this.broken.model)) this.storeFiles(state.environment.ref, [state.environment.file!], environment);
     this.lastModel = state.model;
     this.lastPlate = state.plate ?? null;
+    this.lastEnvironment = state.environment ?? null;
   }
 
   /** The designs this tab can offer to restore: not its own, not open in another tab. */
@@ -127,7 +136,7 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
       return null;
     }
     const info = readDesignInfo(id);
-    return { id, text, info, model: info?.model, plate: info?.plate };
+    return { id, text, info, model: info?.model, plate: info?.plate, environment: info?.environment };
   }
 
   /** Gives a claimed slot back (its design could not be restored). */
@@ -141,7 +150,7 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
     this.slotId = slot.id;
     this.expected = slot.info;
     writeTabDesignId(slot.id);
-    this.begin(state, { saved: true, model: slot.model, plate: slot.plate });
+    this.begin(state, { saved: true, model: slot.model, plate: slot.plate, environment: slot.environment });
     this.presence.release(previous);
   }
 
@@ -181,18 +190,18 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
     }).catch(() => undefined); // no IndexedDB: nothing to prune
   }
 
-  /** The IndexedDB key of a model's (or a photograph's) files, made once for each opened one; none for a built-in. */
-  private modelKey(model: LoadedModel | LoadedPlate): string | undefined {
+  /** The IndexedDB key of a model's (a photograph's, an environment's) files, made once for each opened one; none for a built-in. */
+  private modelKey(model: LoadedModel | LoadedPlate | LoadedEnvironment): string | undefined {
     if ('mesh' in model ? !model.files : !model.file) return undefined;
     let key = this.keys.get(model);
     if (!key) {
-      key = `${'mesh' in model ? 'model' : 'plate'}:${randomId()}`;
+      key = `${'mesh' in model ? 'model' : 'base' in model ? 'environment' : 'plate'}:${randomId()}`;
       this.keys.set(model, key);
     }
     return key;
   }
 
-  private writeSlot(state: DesignState, text: string, model: string | undefined, plate: string | undefined): void {
+  private writeSlot(state: DesignState, text: string, model: string | undefined, plate: string | undefined, environment: string | undefined): void {
     const found = readDesignInfo(this.slotId);
     const ours = found && this.expected && found.writer === this.expected.writer && found.savedAt === this.expected.savedAt;
     if (found && !ours) this.fork();
@@ -204,6 +213,7 @@ export class TabAutosave extends Emitter<TabAutosaveEvents> {
       mesh: state.session.mesh,
       ...(model ? { model } : {}),
       ...(plate ? { plate } : {}),
+      ...(environment ? { environment } : {}),
     };
     try {
       writeDesign(info, text);

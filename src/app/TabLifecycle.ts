@@ -106,7 +106,7 @@ export class TabLifecycle {
     this.listenTo(tab);
     let steps: DesignSteps | null = null;
     if (!initial && opening.slot.text !== null) {
-      const restored = await restoreAutosave(opening.slot.text, opening.slot.model, opening.slot.plate, host.maxTextureSize);
+      const restored = await restoreAutosave(opening.slot.text, opening.slot.model, opening.slot.plate, host.maxTextureSize, opening.slot.environment);
       if (restored.kind === 'state') {
         initial = restored.state;
         // A copy of a design open in another tab comes with that design's history.
@@ -125,7 +125,7 @@ export class TabLifecycle {
     // What is shown needs no write when it is what the slot holds or a fresh, untouched design.
     const saved = initial === null || (!fromUrl && opening.kind !== 'copy');
     initial ??= defaultState(host.defaultSamples);
-    tab.begin(initial, { saved, model: opening.slot.model, plate: opening.slot.plate });
+    tab.begin(initial, { saved, model: opening.slot.model, plate: opening.slot.plate, environment: opening.slot.environment });
     await host.open(initial, { restorePose: true, steps });
     // After the engine's own "ready", so that it is what the status bar says.
     if (notice?.error) host.status.error(notice.text);
@@ -189,7 +189,7 @@ export class TabLifecycle {
       void this.refreshRecovery();
       return;
     }
-    const restored = await restoreAutosave(slot.text, slot.model, slot.plate, host.maxTextureSize);
+    const restored = await restoreAutosave(slot.text, slot.model, slot.plate, host.maxTextureSize, slot.environment);
     if (restored.kind !== 'state') {
       tab.unclaim(slot);
       if (restored.kind === 'pending') host.status.show(restored.message);

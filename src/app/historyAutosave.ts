@@ -71,6 +71,7 @@ export function restoredSteps(record: StoredHistory, present: DesignState, prese
         const state = sessionOn(parseSession(text, 'autosaved history'), present.model, 'autosaved history');
         // (the photograph the design has now, where a step shows the same one)
         if (present.plate && state.session.background?.image === present.plate.ref) state.plate = present.plate;
+        if (present.environment && state.session.environment?.image === present.environment.ref && state.session.environment.strength === present.session.environment?.strength) state.environment = present.environment;
         states.push(state);
       } catch {
         break;

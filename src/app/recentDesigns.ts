@@ -15,6 +15,8 @@ export interface DesignInfo {
   model?: string;
   /** Its background photograph's key in IndexedDB (the same store as the models'). */
   plate?: string;
+  /** Its base environment's key in IndexedDB (the same store). */
+  environment?: string;
 }
 
 /** How many designs are kept; older ones are pruned unless their tab is open. */
@@ -31,11 +33,15 @@ export function parseDesignInfo(id: string, text: string): DesignInfo | null {
     return null;
   }
   if (!value || typeof value !== 'object') return null;
-  const { savedAt, writer, strokes, mesh, model, plate } = value;
+  const { savedAt, writer, strokes, mesh, model, plate, environment } = value;
   if (typeof savedAt !== 'number' || !Number.isFinite(savedAt) || typeof writer !== 'string' || !isCount(strokes) || typeof mesh !== 'string') return null;
   if (model !== undefined && typeof model !== 'string') return null;
   if (plate !== undefined && typeof plate !== 'string') return null;
-  return { id, savedAt, writer, strokes, mesh, ...(model === undefined ? {} : { model }), ...(plate === undefined ? {} : { plate }) };
+  if (environment !== undefined && typeof environment !== 'string') return null;
+  return {
+    id, savedAt, writer, strokes, mesh,
+    ...(model === undefined ? {} : { model }), ...(plate === undefined ? {} : { plate }), ...(environment === undefined ? {} : { environment }),
+  };
 }
 
 /** Most recently saved first (ties: by id, so every tab sees the same order). */
@@ -59,9 +65,9 @@ export function designsToPrune(designs: readonly DesignInfo[], open: ReadonlySet
   return prune;
 }
 
-/** The model (and photograph) keys no kept design refers to. */
+/** The model (photograph, environment) keys no kept design refers to. */
 export function unreferencedModels(keys: readonly string[], designs: readonly DesignInfo[]): string[] {
-  const used = new Set(designs.flatMap((d) => [d.model, d.plate]).filter((m) => m !== undefined));
+  const used = new Set(designs.flatMap((d) => [d.model, d.plate, d.environment]).filter((m) => m !== undefined));
   return keys.filter((k) => !used.has(k));
 }
 

@@ -10,6 +10,7 @@ import { loadModel } from './autosave.ts';
 import { baseName, modelFromStored, modelFromUrl } from './files.ts';
 import { sameOriginUrl } from './sameOriginUrl.ts';
 import { decodePlateFile } from './plateFiles.ts';
+import { decodeEnvironmentFile } from './environmentFiles.ts';
 
 export const BUILTIN_PREFIX = 'builtin:';
 export const DEFAULT_MODEL_REF = 'builtin:bunny';
@@ -88,10 +89,29 @@ async function withStoredPlate(state: DesignState, plateKey: string | undefined,
 }
 
 /**
- * An autosaved design's text, with its model from IndexedDB (under `modelKey`) when it is not a
- * built-in, and its background photograph (under `plateKey`, shrunk to `maxTextureSize`).
+ * The base environment kept under `key`, when it is the one `state` names (at its strength);
+ * otherwise `state` as it is (the design says which map to open again).
  */
-export async function restoreAutosave(text: string, modelKey: string | undefined, plateKey?: string, maxTextureSize = Infinity): Promise<Restored> {
+async function withStoredEnvironment(state: DesignState, key: string | undefined): Promise<DesignState> {
+  const named = state.session.environment;
+  if (!named || key === undefined) return state;
+  const stored = await loadModel(key);
+  const file = stored?.files[0];
+  if (!file || baseName(file.name).toLowerCase() !== baseName(named.image).toLowerCase()) return state;
+  try {
+    const environment = await decodeEnvironmentFile(new File([file.bytes.slice()], file.name), named.strength);
+    return { ...state, environment: { ...environment, ref: named.image } };
+  } catch {
+    return state;
+  }
+}
+
+/**
+ * An autosaved design's text, with its model from IndexedDB (under `modelKey`) when it is not a
+ * built-in, its background photograph (under `plateKey`, shrunk to `maxTextureSize`) and its base
+ * environment (under `environmentKey`).
+ */
+export async function restoreAutosave(text: string, modelKey: string | undefined, plateKey?: string, maxTextureSize = Infinity, environmentKey?: string): Promise<Restored> {
   const fileName = 'autosave';
   let session: Session;
   try {
@@ -100,11 +120,12 @@ export async function restoreAutosave(text: string, modelKey: string | undefined
     return { kind: 'corrupt', message: `The autosaved design could not be read (${(error as Error).message}); starting a new one.` };
   }
   try {
-    if (session.mesh.startsWith(BUILTIN_PREFIX)) return { kind: 'state', state: await withStoredPlate(sessionOn(session, builtinModel(session.mesh), fileName), plateKey, maxTextureSize) };
+    const attached = async (state: DesignState) => withStoredEnvironment(await withStoredPlate(state, plateKey, maxTextureSize), environmentKey);
+    if (session.mesh.startsWith(BUILTIN_PREFIX)) return { kind: 'state', state: await attached(sessionOn(session, builtinModel(session.mesh), fileName)) };
     const stored = modelKey === undefined ? null : await loadModel(modelKey);
     if (stored && baseName(stored.name).toLowerCase() === baseName(session.mesh).toLowerCase()) {
       const model = await modelFromStored(stored);
-      return { kind: 'state', state: await withStoredPlate(sessionOn(session, model, fileName), plateKey, maxTextureSize) };
+      return { kind: 'state', state: await attached(sessionOn(session, model, fileName)) };
     }
     return { kind: 'pending', pending: { session, fileName }, message: `Your last design was painted on "${baseName(session.mesh)}", which this browser no longer has: open that model to continue it.` };
   } catch (error) {

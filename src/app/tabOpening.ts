@@ -43,9 +43,9 @@ export async function openTabDesign(presence: TabPresence, options: { fresh: boo
   const ownText = own === null ? null : readDesignText(own);
   if (own !== null && ownText !== null) {
     const info = readDesignInfo(own);
-    if (await presence.claim(own, RELOAD_WAIT_MS)) return { kind: 'reload', slot: { id: own, text: ownText, info, model: info?.model, plate: info?.plate } };
+    if (await presence.claim(own, RELOAD_WAIT_MS)) return { kind: 'reload', slot: { id: own, text: ownText, info, model: info?.model, plate: info?.plate, environment: info?.environment } };
     const slot = await newSlot(presence);
-    return { kind: 'copy', from: own, slot: { ...slot, text: ownText, model: info?.model, plate: info?.plate } };
+    return { kind: 'copy', from: own, slot: { ...slot, text: ownText, model: info?.model, plate: info?.plate, environment: info?.environment } };
   }
   const live = (await presence.liveIds()) ?? new Set<string>();
   const designs = listDesigns();
