@@ -11,6 +11,7 @@ import { requireOiiotool } from './requiredTool.ts';
 import { FloatType } from 'three';
 import { EXRLoader } from 'three/examples/jsm/loaders/EXRLoader.js';
 import { encodeEXR, encodeEXRAsync, floatToHalf, type EXRCompression, type EXRPixelType } from '../src/core/formats/exr.ts';
+import { decodeEXRImage } from '../src/core/formats/hdrImageFile.ts';
 
 /** Decodes binary16 bits (the reference for floatToHalf). */
 function halfToFloat(h: number): number {
@@ -118,6 +119,20 @@ describe('encodeEXR read back by oiiotool', () => {
       expect(seen).toBe(W * H);
     } finally {
       rmSync(dir, { recursive: true, force: true });
+    }
+  });
+});
+
+describe('decodeEXRImage (hdrImageFile.ts): the loader\'s RGBA rows, packed to RGB top row first in place', () => {
+  it('reads back what encodeEXR wrote, pixel for pixel, at odd and even heights, float and zip', () => {
+    for (const [width, height] of [[5, 3], [4, 4], [1, 1]] as const) {
+      const rgb = Float32Array.from({ length: 3 * width * height }, (_, k) => (k * 37 % 101) / 7 - 2);
+      for (const compression of ['none', 'zip'] as const) {
+        const bytes = encodeEXR(width, height, rgb, { pixelType: 'float', compression, deflate: (d) => deflateSync(d) });
+        const image = decodeEXRImage(bytes, 'round.exr');
+        expect([image.width, image.height]).toEqual([width, height]);
+        expect(Array.from(image.data)).toEqual(Array.from(rgb));
+      }
     }
   });
 });

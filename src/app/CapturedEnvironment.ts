@@ -40,7 +40,7 @@ export class CapturedEnvironment {
     const strength = named && baseName(named.image).toLowerCase() === file.name.toLowerCase() ? named.strength : 1;
     let environment;
     try {
-      environment = await decodeEnvironmentFile(file, strength);
+      environment = await decodeEnvironmentFile(file, strength, (step) => host.status.show(`Reading ${file.name}: ${step}…`, 'busy'));
     } catch (error) {
       host.status.error(`Could not open the environment: ${(error as Error).message}. The design is unchanged.`);
       return;

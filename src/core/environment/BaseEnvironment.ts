@@ -17,6 +17,8 @@ import { ImageError } from '../formats/ImageError.ts';
 import { latLongDirection, latLongPixelSolidAngle, projectLatLong } from '../sh/latlong.ts';
 import { evalSH, MAX_SH_BANDS, shCount } from '../sh/basis.ts';
 import type { RGBImage } from '../specular/cubeLayouts.ts';
+import type { CubeMap } from '../specular/CubeMap.ts';
+import { latLongToCube } from '../specular/cubeLatLong.ts';
 
 /** The SH projection reads the map at most this wide (area-averaged down to it: bands ≤ 8 do not see finer detail). */
 const PROJECTION_WIDTH = 1024;
@@ -25,6 +27,8 @@ const PROJECTION_WIDTH = 1024;
  * 24° wavelength, which 1.4° pixels resolve (test/base-environment.test.ts: within 0.5 % of c₀ of the full map's).
  */
 const GRAM_WIDTH = 256;
+/** The cube the base is resampled into for the highlights (the app's default cube size). */
+const BASE_CUBE_SIZE = 128;
 /** Coefficients of the Gram matrices: MAX_SH_BANDS bands. */
 export const GAIN_COEFFICIENTS = shCount(MAX_SH_BANDS);
 
@@ -35,6 +39,8 @@ export interface BaseEnvironment {
   readonly sh: Float64Array;
   /** Γ per channel, channel-major: gram[c·N² + i·N + j], N = GAIN_COEFFICIENTS (a solve at fewer bands reads its leading block). */
   readonly gram: Float64Array;
+  /** The map resampled into a cube (area-averaged), from which the highlights take it (baseHighlight.ts). */
+  readonly cube: CubeMap;
 }
 
 /** The base light of a lat-long map (`name` for messages); the map must be twice as wide as high, finite. */
@@ -61,6 +67,7 @@ export function baseEnvironment(map: RGBImage, strength: number, name: string): 
     image,
     sh: projectLatLong(coarse.data, coarse.width, coarse.height, MAX_SH_BANDS),
     gram: gramMatrices(gramFactor > 1 ? areaDownscale(image, gramFactor) : image),
+    cube: latLongToCube(pixels, width, height, BASE_CUBE_SIZE),
   };
 }
 

@@ -1,16 +1,12 @@
-// The base environment in the highlights: its map resampled into a cube (latLongToCube, area-
-// averaged) and taken to the source level of the lobe (specularSources.ts), so a highlight sums the
+// The base environment in the highlights: its map resampled into a cube (BaseEnvironment.cube)
+// and taken to the source level of the lobe (specularSources.ts), so a highlight sums the
 // base's texels through the same lobe as the painted lights' — the full map prefiltered, not its
 // 8-band projection (which rings negative under a studio's softboxes). The gain's correction is
 // seen through its SH projection (coupledSolve.ts); the base's own highlight is this.
 
 import type { BaseEnvironment } from './BaseEnvironment.ts';
-import { latLongToCube } from '../specular/cubeLatLong.ts';
 import { specularSources, type SpecularSources } from '../specular/specularSources.ts';
 import type { SpecularLobe } from '../specular/SpecularMaterial.ts';
-
-/** The cube the base is resampled into before its source level is taken (the app's default cube size). */
-const BASE_CUBE_SIZE = 128;
 
 const cache = new WeakMap<BaseEnvironment, Map<string, SpecularSources>>();
 
@@ -21,8 +17,7 @@ export function baseSpecularSources(base: BaseEnvironment, lobe: SpecularLobe): 
   const key = JSON.stringify(lobe);
   let sources = byLobe.get(key);
   if (!sources) {
-    const { data, width, height } = base.image;
-    sources = specularSources(latLongToCube(data, width, height, BASE_CUBE_SIZE), lobe);
+    sources = specularSources(base.cube, lobe);
     byLobe.set(key, sources);
   }
   return sources;

@@ -16,7 +16,11 @@ export function isHDRImageFileName(name: string): boolean {
   return lower.endsWith('.hdr') || lower.endsWith('.exr');
 }
 
-/** EXR pixels (RGBA floats, row 0 at the bottom as EXRLoader leaves them) → linear RGB, row 0 at the top. */
+/**
+ * EXR pixels (RGBA floats, row 0 at the bottom as EXRLoader leaves them) → linear RGB, row 0 at
+ * the top — in the loader's own buffer (RGB packed into its first three quarters, rows swapped in
+ * place), so a 4k map costs no second copy.
+ */
 export function decodeEXRImage(bytes: Uint8Array, name: string): RGBImage {
   checkEXRLayout(bytes, name);
   let parsed: { width: number; height: number; data: ArrayLike<number> };
@@ -29,14 +33,18 @@ export function decodeEXRImage(bytes: Uint8Array, name: string): RGBImage {
   const { width, height, data } = parsed;
   const channels = data.length / (width * height);
   if (!(width > 0 && height > 0) || !Number.isInteger(channels) || channels < 1) throw new ImageError(name, `not a readable OpenEXR file (${width} × ${height} pixels, ${data.length} values)`);
-  const out = new Float32Array(3 * width * height);
-  for (let y = 0; y < height; y++) {
-    for (let x = 0; x < width; x++) {
-      const from = channels * ((height - 1 - y) * width + x), to = 3 * (y * width + x);
-      for (let c = 0; c < 3; c++) out[to + c] = data[from + Math.min(c, channels - 1)];
-    }
+  const pixels = width * height;
+  const out = data instanceof Float32Array && channels >= 3 ? data : new Float32Array(3 * pixels);
+  // Packing forwards is safe in place: pixel p's RGB goes to 3p ≤ its own channels·p.
+  for (let p = 0; p < pixels; p++) for (let c = 0; c < 3; c++) out[3 * p + c] = data[channels * p + Math.min(c, channels - 1)];
+  const rgb = out.subarray(0, 3 * pixels), row = new Float32Array(3 * width);
+  for (let y = 0; y < height >> 1; y++) {
+    const top = 3 * width * y, bottom = 3 * width * (height - 1 - y);
+    row.set(rgb.subarray(top, top + 3 * width));
+    rgb.copyWithin(top, bottom, bottom + 3 * width);
+    rgb.set(row, bottom);
   }
-  return { width, height, data: out };
+  return { width, height, data: rgb };
 }
 
 /** A .hdr or .exr file's pixels: linear RGB, row 0 at the top. */
