@@ -5,6 +5,7 @@ import { prtBench } from './prt.ts';
 import { solveBench } from './solve.ts';
 import { specularBench } from './specular.ts';
 import { coupledBench } from './coupled.ts';
+import { environmentBench } from './environment.ts';
 import { rotationBench } from './rotation.ts';
 import { dragBench } from './drag.ts';
 import { appMemoryBench } from './appMemory.ts';
@@ -20,6 +21,7 @@ const benches: [string, (log: (line: string) => void) => Promise<void>][] = [
   ['drag', dragBench],
   ['specular', specularBench],
   ['coupled', coupledBench],
+  ['environment', environmentBench],
   ['prt', prtBench],
   ['frameTime', frameTimeBench], // Chromium, SwiftShader: CPU rendering
   ['appMemory', appMemoryBench], // builds the app and drives Chromium: a few minutes

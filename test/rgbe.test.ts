@@ -234,3 +234,30 @@ describe('decodeRGBE', () => {
     expect(() => decodeRGBE(bytes)).toThrow(message);
   });
 });
+
+describe('floatToRGBE against the textbook frexp (Math.log2), the oracle kept from before the bit-level one', () => {
+  /** Greg Ward's float2rgbe, written plainly: e = frexp(max) by logarithms, mantissa = x · 2^(8 − e). */
+  function reference(r: number, g: number, b: number): number[] {
+    r = r > 0 ? r : 0; g = g > 0 ? g : 0; b = b > 0 ? b : 0;
+    const v = Math.max(r, g, b);
+    if (!(v > 0)) return [0, 0, 0, 0];
+    let e = v === Infinity ? 128 : Math.floor(Math.log2(v)) + 1;
+    if (v / 2 ** e >= 1) e++;
+    else if (v / 2 ** e < 0.5) e--;
+    if (e > 127) { e = 127; r = Math.min(r, 255 * 2 ** 119); g = Math.min(g, 255 * 2 ** 119); b = Math.min(b, 255 * 2 ** 119); }
+    if (e < -127) e = -127;
+    let scale = 2 ** (8 - e);
+    if (Math.round(Math.max(r, g, b) * scale) >= 256 && e < 127) { e++; scale /= 2; }
+    const m = [r, g, b].map((x) => Math.min(255, Math.round(x * scale)));
+    return m.every((x) => x === 0) ? [0, 0, 0, 0] : [...m, e + 128];
+  }
+
+  it('writes the same bytes for any floats, tiny, huge, infinite and not a number included (fast-check, seed 21)', () => {
+    const channel = fc.oneof(fc.float({ noDefaultInfinity: false }), fc.double({ min: 1e-40, max: 1e40 }), fc.constantFrom(0, -0, 1, 0.5, 255.5 / 256, Infinity, NaN, 2 ** -130, 2 ** 127));
+    const out = new Uint8Array(4);
+    fc.assert(fc.property(channel, channel, channel, (r, g, b) => {
+      floatToRGBE(r, g, b, out, 0);
+      expect(Array.from(out)).toEqual(reference(r, g, b));
+    }), { seed: 21, numRuns: 5000 });
+  });
+});

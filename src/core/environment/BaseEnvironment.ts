@@ -62,12 +62,13 @@ export function baseEnvironment(map: RGBImage, strength: number, name: string): 
   const image: RGBImage = { width, height, data: pixels };
   const factor = Math.max(1, Math.ceil(width / PROJECTION_WIDTH));
   const coarse = factor > 1 ? areaDownscale(image, factor) : image;
-  const gramFactor = Math.max(1, Math.ceil(width / GRAM_WIDTH));
+  const gramFactor = Math.max(1, Math.ceil(coarse.width / GRAM_WIDTH));
   return {
     image,
     sh: projectLatLong(coarse.data, coarse.width, coarse.height, MAX_SH_BANDS),
-    gram: gramMatrices(gramFactor > 1 ? areaDownscale(image, gramFactor) : image),
-    cube: latLongToCube(pixels, width, height, BASE_CUBE_SIZE),
+    gram: gramMatrices(gramFactor > 1 ? areaDownscale(coarse, gramFactor) : coarse),
+    // (from the projection's map: 1024 wide is finer than the cube's 0.7° texels)
+    cube: latLongToCube(coarse.data, coarse.width, coarse.height, BASE_CUBE_SIZE),
   };
 }
 

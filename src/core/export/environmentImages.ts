@@ -88,28 +88,82 @@ function sum(a: Float32Array, b: Float32Array): Float32Array {
 
 type Base = NonNullable<EnvironmentParts['base']>;
 
-/**
- * Along each direction ω (3 per texel, world frame): the base times the gain, max(0, g) · base
- * (or the base alone, `gained` false), read at R⁻¹ω — bilinear in the map, or the map's own pixels
- * when `own` (the directions its own lat-long texels', unturned).
- */
-function baseAlong(base: Base, directions: Float64Array, own: boolean, gained = true): Float32Array {
-  const { image, rotation } = base, count = directions.length / 3;
-  const gain = gained ? base.gain : { bands: 1, coefficients: [0, 0, 0] };
-  const out = new Float32Array(3 * count), d = new Float64Array(3), value = new Float64Array(3);
-  const n = shCount(gain.bands), y = new Float64Array(n);
+/** The gain g = 1 + γ along each direction ω (3 per texel, world frame), read at R⁻¹ω; RGB, not clamped. */
+function gainAlong(gain: Base['gain'], rotation: Quaternion, directions: Float64Array): Float32Array {
+  const count = directions.length / 3, out = new Float32Array(3 * count).fill(1);
+  if (!Array.from(gain.coefficients).some((v) => v !== 0)) return out;
+  const n = shCount(gain.bands), y = new Float64Array(n), d = new Float64Array(3);
   const turn = !isIdentityQuaternion(rotation);
-  const painted = Array.from(gain.coefficients).some((v) => v !== 0);
   for (let t = 0; t < count; t++) {
     if (turn) rotateVector(rotation, directions[3 * t], directions[3 * t + 1], directions[3 * t + 2], d, true);
     else d.set(directions.subarray(3 * t, 3 * t + 3));
-    if (own) value.set(image.data.subarray(3 * t, 3 * t + 3));
-    else sampleLatLong(image.data, image.width, image.height, d[0], d[1], d[2], value);
-    if (painted) evalSH(gain.bands, d[0], d[1], d[2], y);
+    evalSH(gain.bands, d[0], d[1], d[2], y);
     for (let c = 0; c < 3; c++) {
       let g = 1;
-      if (painted) for (let i = 0; i < n; i++) g += gain.coefficients[3 * i + c] * y[i];
-      out[3 * t + c] = g > 0 ? g * value[c] : 0;
+      for (let i = 0; i < n; i++) g += gain.coefficients[3 * i + c] * y[i];
+      out[3 * t + c] = g;
+    }
+  }
+  return out;
+}
+
+/**
+ * Along each direction ω (3 per texel, world frame, a cube's texels): the base times the gain,
+ * max(0, g) · base (or the base alone, `gained` false), read at R⁻¹ω, bilinear in the map.
+ */
+function baseAlong(base: Base, directions: Float64Array, gained = true): Float32Array {
+  const { image, rotation } = base, count = directions.length / 3;
+  const out = new Float32Array(3 * count), d = new Float64Array(3), value = new Float64Array(3);
+  const g = gained ? gainAlong(base.gain, rotation, directions) : null;
+  const turn = !isIdentityQuaternion(rotation);
+  for (let t = 0; t < count; t++) {
+    if (turn) rotateVector(rotation, directions[3 * t], directions[3 * t + 1], directions[3 * t + 2], d, true);
+    else d.set(directions.subarray(3 * t, 3 * t + 3));
+    sampleLatLong(image.data, image.width, image.height, d[0], d[1], d[2], value);
+    for (let c = 0; c < 3; c++) out[3 * t + c] = !g ? value[c] : g[3 * t + c] > 0 ? g[3 * t + c] * value[c] : 0;
+  }
+  return out;
+}
+
+/** The gain is read from a lat-long grid this wide at most (bilinear between): it has ≤ 8 bands, a 22° half-wavelength. */
+const GAIN_GRID_WIDTH = 512;
+
+/**
+ * The base times the gain as a W × W/2 lat-long (world frame): the map itself at its own width and
+ * no rotation, else read at R⁻¹ω; the gain evaluated on a grid of at most GAIN_GRID_WIDTH (at R⁻¹
+ * of its directions) and read bilinearly — an 8-band function varies by < 1e-4 of its range
+ * between 0.7° grid points — so a 4k export costs a bilinear lookup a texel, not an SH sum.
+ * `gained` false: the base alone.
+ */
+function baseLatLong(base: Base, width: number, gained = true): Float32Array {
+  const { image, rotation, gain } = base, height = width / 2;
+  const own = width === image.width && isIdentityQuaternion(rotation);
+  const painted = gained && Array.from(gain.coefficients).some((v) => v !== 0);
+  const gw = Math.min(width, GAIN_GRID_WIDTH), gh = gw / 2;
+  const grid = painted ? gainAlong(gain, rotation, latLongDirections(gw)) : null;
+  const out = new Float32Array(3 * width * height), d = new Float64Array(3), r = new Float64Array(3), value = new Float64Array(3);
+  const turn = !isIdentityQuaternion(rotation);
+  for (let j = 0; j < height; j++) {
+    const v = ((j + 0.5) * gh) / height - 0.5, j0 = Math.max(0, Math.min(gh - 1, Math.floor(v))), j1 = Math.min(gh - 1, j0 + 1), fv = Math.max(0, Math.min(1, v - j0));
+    for (let i = 0; i < width; i++) {
+      const p = 3 * (j * width + i);
+      if (own) value.set(image.data.subarray(p, p + 3));
+      else {
+        latLongDirection(i, j, width, height, d);
+        if (turn) rotateVector(rotation, d[0], d[1], d[2], r, true);
+        else r.set(d);
+        sampleLatLong(image.data, image.width, image.height, r[0], r[1], r[2], value);
+      }
+      if (!grid) {
+        out[p] = value[0]; out[p + 1] = value[1]; out[p + 2] = value[2];
+        continue;
+      }
+      const u = ((i + 0.5) * gw) / width - 0.5, i0 = Math.floor(u), fu = u - i0;
+      const ia = ((i0 % gw) + gw) % gw, ib = (ia + 1) % gw;
+      for (let c = 0; c < 3; c++) {
+        const g = (1 - fv) * ((1 - fu) * grid[3 * (j0 * gw + ia) + c] + fu * grid[3 * (j0 * gw + ib) + c]) + fv * ((1 - fu) * grid[3 * (j1 * gw + ia) + c] + fu * grid[3 * (j1 * gw + ib) + c]);
+        out[p + c] = g > 0 ? g * value[c] : 0;
+      }
     }
   }
   return out;
@@ -143,23 +197,23 @@ export function environmentImages(parts: EnvironmentParts, layout: EnvironmentLa
   if (layout === 'latlong') {
     const { width } = sizes;
     const height = width / 2;
-    const own = base !== null && width === base.image.width && isIdentityQuaternion(base.rotation);
     const diffuse = !needsSH ? new Float32Array(3 * width * height)
-      : base ? baseAlong(base, latLongDirections(width), own) : shToLatLong(sh.coefficients, sh.bands, width);
-    const lights = specular && needsLights ? cubeToLatLong(specular.cube, width, specular.rotation) : new Float32Array(diffuse.length);
+      : base ? baseLatLong(base, width) : shToLatLong(sh.coefficients, sh.bands, width);
+    const lit = specular !== null && needsLights && specular.cube.data.some((v) => v !== 0);
+    const lights = lit ? cubeToLatLong(specular.cube, width, specular.rotation) : new Float32Array(diffuse.length);
     const image = (data: Float32Array): RGBImage => ({ width, height, data });
     const images: EnvironmentImage[] = [];
     const environment = sum(diffuse, lights);
     if (wanted('environment')) images.push(named('environment', '', image(environment)));
     if (wanted('diffuse')) images.push(named('diffuse', '', image(diffuse)));
     if (wanted('specular')) images.push(named('specular', '', image(lights)));
-    if (wantsCorrection) images.push(named('correction', '', image(difference(environment, baseAlong(base, latLongDirections(width), own, false)))));
+    if (wantsCorrection) images.push(named('correction', '', image(difference(environment, baseLatLong(base, width, false)))));
     return images;
   }
   const size = specular ? specular.cube.size : sizes.faceSize ?? BARE_FACE_SIZE;
   if (!Number.isInteger(size) || size < 1) throw new RangeError(`export: cube face size must be a whole number ≥ 1, got ${size}`);
   const diffuse = !needsSH ? createCubeMap(size)
-    : base ? { size, data: baseAlong(base, cubeTexelDirections(size), false) } : shToCube(sh.coefficients, sh.bands, size);
+    : base ? { size, data: baseAlong(base, cubeTexelDirections(size)) } : shToCube(sh.coefficients, sh.bands, size);
   const lights = !specular || !needsLights ? createCubeMap(size)
     : isIdentityQuaternion(specular.rotation) ? specular.cube : rotateCube(specular.cube, specular.rotation);
   const cubes: [EnvironmentPart, CubeMap][] = [];
@@ -167,7 +221,7 @@ export function environmentImages(parts: EnvironmentParts, layout: EnvironmentLa
   if (wanted('diffuse')) cubes.push(['diffuse', diffuse]);
   if (wanted('specular')) cubes.push(['specular', lights]);
   if (wantsCorrection) {
-    cubes.push(['correction', { size, data: difference(sum(diffuse.data, lights.data), baseAlong(base, cubeTexelDirections(size), false, false)) }]);
+    cubes.push(['correction', { size, data: difference(sum(diffuse.data, lights.data), baseAlong(base, cubeTexelDirections(size), false)) }]);
   }
   if (layout === 'cross') return cubes.map(([part, cube]) => named(part, '-cross', cubeToVerticalCross(cube)));
   if (layout === 'faces') return cubes.flatMap(([part, cube]) => cubeFaceImages(cube, 'three').map(({ name, image }) => named(part, `-${name}`, image)));

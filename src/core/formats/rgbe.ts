@@ -33,20 +33,26 @@ export interface RGBEImage {
   data: Float32Array;
 }
 
+// frexp by the double's exponent bits (the high word: index 1 on a little-endian platform, 0 else).
+const frexpDouble = new Float64Array(1);
+const frexpWords = new Uint32Array(frexpDouble.buffer);
+const HIGH_WORD = (frexpDouble[0] = 1, frexpWords[1] === 0x3ff00000 ? 1 : 0);
+/** 2^(8 − e) for e = −128 … 128, at index e + 128: the mantissa scale of an exponent. */
+const MANTISSA_SCALE = Float64Array.from({ length: 257 }, (_, k) => 2 ** (8 - (k - 128)));
+
 /** One pixel's RGBE bytes; negative and NaN channels are written as 0, +∞ as the largest value. */
 export function floatToRGBE(r: number, g: number, b: number, out: Uint8Array, offset: number): void {
   r = r > 0 ? r : 0; // NaN > 0 is false
   g = g > 0 ? g : 0;
   b = b > 0 ? b : 0;
-  const v = Math.max(r, g, b);
+  const v = r > g ? (r > b ? r : b) : g > b ? g : b;
   if (!(v > 0)) {
     out[offset] = out[offset + 1] = out[offset + 2] = out[offset + 3] = 0;
     return;
   }
-  // e = frexp exponent: v = f·2^e with f in [0.5, 1).
-  let e = v === Infinity ? 128 : Math.floor(Math.log2(v)) + 1;
-  if (v / 2 ** e >= 1) e++;
-  else if (v / 2 ** e < 0.5) e--;
+  // e = frexp exponent: v = f·2^e with f in [0.5, 1) — for a normal double 1.m·2^(E−1023), E − 1022.
+  frexpDouble[0] = v;
+  let e = v === Infinity ? 128 : ((frexpWords[HIGH_WORD] >>> 20) & 0x7ff) - 1022;
   if (e > 127) {
     e = 127; // beyond RGBE's range: clamp to the largest representable value
     r = Math.min(r, 255 * 2 ** (127 - 8));
@@ -54,7 +60,7 @@ export function floatToRGBE(r: number, g: number, b: number, out: Uint8Array, of
     b = Math.min(b, 255 * 2 ** (127 - 8));
   }
   if (e < -127) e = -127; // the smallest exponent byte (1); mantissas may round to 0
-  let scale = 2 ** (8 - e);
+  let scale = MANTISSA_SCALE[e + 128];
   if (Math.round(Math.max(r, g, b) * scale) >= 256 && e < 127) {
     e++;
     scale /= 2;
@@ -77,8 +83,17 @@ function rgbeScale(exponent: number): number {
   return exponent === 0 ? 0 : 2 ** (exponent - 136); // 136 = 128 bias + 8 mantissa bits
 }
 
+/** A byte buffer written front to back, its size fixed in advance (encodeRGBE's upper bound). */
+class ByteWriter {
+  length = 0;
+  constructor(readonly bytes: Uint8Array) {}
+  push(...values: number[]): void {
+    for (const v of values) this.bytes[this.length++] = v;
+  }
+}
+
 /** Appends one channel of a scanline, run-length encoded (runs ≥ MIN_RUN, literals ≤ 128). */
-function encodeChannelRLE(channel: Uint8Array, out: number[]): void {
+function encodeChannelRLE(channel: Uint8Array, out: ByteWriter): void {
   const n = channel.length;
   let cur = 0;
   while (cur < n) {
@@ -103,8 +118,9 @@ function encodeChannelRLE(channel: Uint8Array, out: number[]): void {
     // Literals up to the run.
     while (cur < begRun) {
       const count = Math.min(128, begRun - cur);
-      out.push(count);
-      for (let k = 0; k < count; k++) out.push(channel[cur + k]);
+      out.bytes[out.length++] = count;
+      out.bytes.set(channel.subarray(cur, cur + count), out.length);
+      out.length += count;
       cur += count;
     }
     if (runCount >= MIN_RUN && begRun < n) {
@@ -122,10 +138,12 @@ export function encodeRGBE(width: number, height: number, rgb: Float32Array | Ar
     throw new RangeError(`hdr: expected ${width * height * 3} floats for ${width} × ${height} RGB, got ${rgb.length}`);
   }
   const header = `#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y ${height} +X ${width}\n`;
-  const out: number[] = [];
-  for (let k = 0; k < header.length; k++) out.push(header.charCodeAt(k));
-  const pixel = new Uint8Array(4 * width);
   const rle = width >= MIN_RLE_WIDTH && width <= MAX_RLE_WIDTH;
+  // At most: per scanline its 4-byte marker and each channel as literals, a count byte per 128.
+  const line = rle ? 4 + 4 * (width + Math.ceil(width / 128)) : 4 * width;
+  const out = new ByteWriter(new Uint8Array(header.length + height * line));
+  for (let k = 0; k < header.length; k++) out.bytes[out.length++] = header.charCodeAt(k);
+  const pixel = new Uint8Array(4 * width);
   const channel = new Uint8Array(width);
   for (let j = 0; j < height; j++) {
     for (let i = 0; i < width; i++) {
@@ -133,7 +151,8 @@ export function encodeRGBE(width: number, height: number, rgb: Float32Array | Ar
       floatToRGBE(rgb[p], rgb[p + 1], rgb[p + 2], pixel, 4 * i);
     }
     if (!rle) {
-      for (let k = 0; k < pixel.length; k++) out.push(pixel[k]);
+      out.bytes.set(pixel, out.length);
+      out.length += pixel.length;
       continue;
     }
     out.push(2, 2, width >> 8, width & 0xff);
@@ -142,7 +161,7 @@ export function encodeRGBE(width: number, height: number, rgb: Float32Array | Ar
       encodeChannelRLE(channel, out);
     }
   }
-  return Uint8Array.from(out);
+  return out.bytes.slice(0, out.length);
 }
 
 interface Layout {
