@@ -108,4 +108,29 @@ describe('a captured HDRI as the base', () => {
     expect(saved.environment).toEqual({ image: HDRI, strength: 1 });
     expect(errors).toEqual([]);
   });
+
+  test('dropping an HDR asks whether it lights the model or stands behind it; Esc leaves all as it was', async () => {
+    const drop = async () => {
+      const dataTransfer = await page.evaluateHandle((bytes) => {
+        const transfer = new DataTransfer();
+        transfer.items.add(new File([new Uint8Array(bytes)], 'park.hdr', { type: 'image/vnd.radiance' }));
+        return transfer;
+      }, Array.from(readFileSync(fixturePath('hdri/rooitou_park_1k.hdr'))));
+      await page.dispatchEvent('canvas[aria-label="Viewport"]', 'drop', { dataTransfer });
+      await page.getByRole('dialog', { name: 'Open park.hdr as…' }).waitFor();
+    };
+    await drop();
+    await screenshot(page, '82-drop-hdr-choice');
+    await page.keyboard.press('Escape');
+    await page.getByRole('dialog').waitFor({ state: 'hidden' });
+    expect(await page.locator('#environment-readout').textContent()).toMatch(/^studio_small_03_1k\.hdr/);
+    expect(await page.locator('#background-readout').textContent()).toBe('');
+    await drop();
+    await page.getByRole('button', { name: 'Background', exact: true }).click();
+    await page.waitForFunction(() => document.querySelector('#background-readout')?.textContent?.startsWith('park.hdr'));
+    await drop();
+    await page.getByRole('button', { name: 'Environment', exact: true }).click();
+    await page.waitForFunction(() => document.querySelector('#environment-readout')?.textContent?.startsWith('park.hdr: 1024 × 512'));
+    expect(errors).toEqual([]);
+  });
 });

@@ -12,7 +12,7 @@ import type { SurfaceHit } from '../render/SurfacePicker.ts';
 import { Viewport } from '../render/Viewport.ts';
 import { bindCommands } from './commands.ts';
 import { Backdrop } from './Backdrop.ts';
-import { CapturedEnvironment } from './CapturedEnvironment.ts';
+import { CapturedEnvironment, askHDRUse } from './CapturedEnvironment.ts';
 import { ColorPicking } from './ColorPicking.ts';
 import { ShadowCatching } from './ShadowCatching.ts';
 import { DEFAULT_FOV } from '../core/formats/Session.ts';
@@ -125,6 +125,8 @@ export class App {
     this.files = new FileActions({
       status, state, commit, ready: () => engine.ready,
       openBackground: (file) => void this.backdrop.open(file),
+      openEnvironment: (file) => void this.capturedEnvironment.open(file),
+      askHDRUse: (file) => askHDRUse(ui, file),
       camera: () => ({ ...viewport.getPose(), fov: viewport.fieldOfView }),
       showCamera: (camera) => {
         this.backdrop.setView(camera.fov, this.prefs.lockCamera);

@@ -18,6 +18,28 @@ export interface CapturedEnvironmentHost {
   commit(edit: DesignEdit): Promise<void>;
 }
 
+/**
+ * Asks what a dropped HDR/EXR file is to be (drop-choice dialog): the environment, the background,
+ * or nothing (Cancel, Esc).
+ */
+export function askHDRUse(ui: Pick<Controls, 'dropChoice' | 'dropChoiceTitle' | 'dropAsEnvironment' | 'dropAsBackground' | 'dropCancel'>, file: File): Promise<'environment' | 'background' | null> {
+  ui.dropChoiceTitle.textContent = `Open ${file.name} as…`;
+  return new Promise((resolve) => {
+    const answer = (use: 'environment' | 'background' | null) => () => {
+      ui.dropAsEnvironment.onclick = ui.dropAsBackground.onclick = ui.dropCancel.onclick = null;
+      ui.dropChoice.onclose = null;
+      if (ui.dropChoice.open) ui.dropChoice.close();
+      resolve(use);
+    };
+    ui.dropAsEnvironment.onclick = answer('environment');
+    ui.dropAsBackground.onclick = answer('background');
+    ui.dropCancel.onclick = answer(null);
+    ui.dropChoice.onclose = answer(null); // (Esc)
+    ui.dropChoice.showModal();
+    ui.dropAsEnvironment.focus();
+  });
+}
+
 export class CapturedEnvironment {
   constructor(private readonly host: CapturedEnvironmentHost) {
     const ui = host.controls;

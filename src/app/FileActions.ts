@@ -6,6 +6,7 @@
 import { parseSession, serializeSession } from '../core/formats/sessionFile.ts';
 import type { CameraSettings, Session } from '../core/formats/Session.ts';
 import { isPlateFileName } from './plateFiles.ts';
+import { isHDRImageFileName } from '../core/formats/hdrImageFile.ts';
 import type { DesignEdit } from './DesignDocument.ts';
 import type { DesignState, LoadedModel } from './DesignState.ts';
 import { baseName, download, isMeshFileName, modelFromFiles } from './files.ts';
@@ -22,6 +23,10 @@ export interface FileActionsHost {
   ready(): boolean;
   /** An image file opened or dropped: the background (Backdrop.ts). */
   openBackground(file: File): void;
+  /** A dropped HDR or EXR the user chose to light the model with (CapturedEnvironment.ts). */
+  openEnvironment(file: File): void;
+  /** Which an HDR/EXR file is to be (it can be either); null: neither (cancelled). */
+  askHDRUse(file: File): Promise<'environment' | 'background' | null>;
   /** The view now, as a session's `camera`. */
   camera(): CameraSettings;
   /** Puts the view where a session's `camera` says. */
@@ -98,15 +103,23 @@ export class FileActions {
 
   /**
    * Files dropped or picked together: a session on its own opens as one, an image on its own as
-   * the background, anything else as a model.
+   * the background — an HDR or EXR one as the background or the environment, as the user says —
+   * anything else as a model.
    */
   openFiles(files: File[]): void {
     if (files.length === 0) return;
     const session = files.find((f) => f.name.toLowerCase().endsWith('.json'));
     const meshes = files.some((f) => isMeshFileName(f.name));
     if (session && !meshes) void this.openSession(session);
+    else if (!meshes && isHDRImageFileName(files[0].name)) void this.openHDR(files[0]);
     else if (!meshes && isPlateFileName(files[0].name)) this.host.openBackground(files[0]);
     else void this.openModel(files);
+  }
+
+  private async openHDR(file: File): Promise<void> {
+    const use = await this.host.askHDRUse(file);
+    if (use === 'environment') this.host.openEnvironment(file);
+    else if (use === 'background') this.host.openBackground(file);
   }
 
   saveSession(): void {
