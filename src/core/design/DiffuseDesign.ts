@@ -12,8 +12,8 @@
 // as it does under the base as far as the paint allows, so the correction's shading of every
 // vertex is a weak prior, LEAST_CHANGE · (painted weight / all vertices' weight) · Σ_v (T_v · c)²,
 // which a painted region's few constraints cannot otherwise bound (with the solve's tiny ridge
-// alone, a warm dab on a torus's top changed its underside by more than the dab asked; at 0.05 the
-// underside changes by half of it and the dab is met within 2 %: test/cli-environment.test.ts).
+// alone, a warm dab on a torus's top changed its underside by more than the dab asked; at 0.1 the
+// underside changes by a third of it and the dab is met within 3 %: test/cli-environment.test.ts).
 
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
 import type { SolverSettings, Stroke } from '../formats/Session.ts';
@@ -32,7 +32,7 @@ import type { BaseEnvironment } from '../environment/BaseEnvironment.ts';
 import { congruence, gramBlock, gramTimes } from '../environment/gainField.ts';
 
 /** The least-change prior's weight beside the paint (see above): the paint is met to about this fraction. */
-const LEAST_CHANGE = 0.02;
+const LEAST_CHANGE = 0.1;
 
 export class DiffuseDesign {
   private strokes: Stroke[] = [];
