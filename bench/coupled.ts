@@ -9,19 +9,16 @@
 // solve's cost does not depend on how the transfer was made.
 //
 // Run alone: npx tsx bench/coupled.ts
-import { readFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
-import { parseOBJ } from '../src/core/mesh/obj.ts';
 import type { SolverSettings, Stroke } from '../src/core/formats/Session.ts';
 import type { Vec3 } from '../src/core/math/geometry.ts';
 import { DiffuseDesign } from '../src/core/design/DiffuseDesign.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { CoupledSolver } from '../src/core/design/coupledSolve.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
-import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
 import { median, percentile } from './stats.ts';
-import { fixturePath } from '../test/fixtures/fixturePath.ts';
 import { frontPath } from './frontPath.ts';
+import { unshadowedBunny } from './bunnyScene.ts';
 
 const IDENTITY: [number, number, number, number] = [0, 0, 0, 1];
 const BANDS = 3;
@@ -30,10 +27,8 @@ const ms = (x: number) => (x < 10 ? x.toFixed(2) : x.toFixed(1));
 
 export async function coupledBench(log: (line: string) => void): Promise<void> {
   const start = performance.now();
-  const mesh = parseOBJ(readFileSync(fixturePath('meshes/stanford-bunny.obj'), 'utf8'), 'stanford-bunny.obj');
-  const V = mesh.positions.length / 3, n = BANDS * BANDS;
-  const transfer = new Float32Array(V * n);
-  for (let v = 0; v < V; v++) unshadowedTransfer(BANDS, mesh.normals[3 * v], mesh.normals[3 * v + 1], mesh.normals[3 * v + 2], transfer, v * n);
+  const { mesh, transfer } = unshadowedBunny(BANDS);
+  const V = mesh.positions.length / 3;
   const eye: Vec3 = [-0.017, 0.16, 0.4];
   const material: SpecularMaterial = { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] };
   const settings: SolverSettings = { bands: BANDS, nonNegative: true, adaptive: true, coupled: true };

@@ -11,14 +11,12 @@
 import { readFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
 import { deflateSync } from 'node:zlib';
-import { parseOBJ } from '../src/core/mesh/obj.ts';
 import type { SolverSettings, Stroke } from '../src/core/formats/Session.ts';
 import type { Vec3 } from '../src/core/math/geometry.ts';
 import { DiffuseDesign } from '../src/core/design/DiffuseDesign.ts';
 import { SpecularDesign } from '../src/core/specular/SpecularDesign.ts';
 import { CoupledSolver } from '../src/core/design/coupledSolve.ts';
 import type { SpecularMaterial } from '../src/core/specular/SpecularMaterial.ts';
-import { unshadowedTransfer } from '../src/core/sh/cosineLobe.ts';
 import { baseEnvironment, type BaseEnvironment } from '../src/core/environment/BaseEnvironment.ts';
 import { decodeHDRImageFile } from '../src/core/formats/hdrImageFile.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
@@ -29,6 +27,7 @@ import { sampleLatLong } from '../src/core/specular/cubeLatLong.ts';
 import { latLongDirection } from '../src/core/sh/latlong.ts';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 import { frontPath } from './frontPath.ts';
+import { unshadowedBunny } from './bunnyScene.ts';
 
 const IDENTITY: [number, number, number, number] = [0, 0, 0, 1];
 const BANDS = 6;
@@ -55,11 +54,7 @@ function timeOpen(bytes: Uint8Array, name: string): { base: BaseEnvironment; ms:
 }
 
 export async function environmentBench(log: (line: string) => void): Promise<void> {
-  const mesh = parseOBJ(readFileSync(fixturePath('meshes/stanford-bunny.obj'), 'utf8'), 'stanford-bunny.obj');
-  const V = mesh.positions.length / 3, n = BANDS * BANDS;
-  // (the solve's cost does not depend on how the transfer was made: the exact unshadowed one)
-  const transfer = new Float32Array(V * n);
-  for (let v = 0; v < V; v++) unshadowedTransfer(BANDS, mesh.normals[3 * v], mesh.normals[3 * v + 1], mesh.normals[3 * v + 2], transfer, v * n);
+  const { mesh, transfer } = unshadowedBunny(BANDS);
   const eye: Vec3 = [-0.017, 0.16, 0.4];
   const material: SpecularMaterial = { model: 'phong', shininess: 20, specular: [0.5, 0.5, 0.5] };
   const settings: SolverSettings = { bands: BANDS, nonNegative: true, adaptive: true, coupled: true };

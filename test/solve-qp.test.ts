@@ -56,6 +56,17 @@ function paintedProblem(bands: number): { H: Float64Array; g: Float64Array; n: n
   return { H, g, n };
 }
 
+/** H = BᵀB + 0.01 I with B (n+2)×n uniform in ±½, and g uniform in ±2 (in that order from `random`). */
+function randomProblem(random: () => number, n: number): { H: Float64Array; g: Float64Array } {
+  const B = Array.from({ length: (n + 2) * n }, () => random() - 0.5);
+  const H = new Float64Array(n * n);
+  for (let i = 0; i < n; i++) {
+    for (let j = 0; j < n; j++) for (let r = 0; r < n + 2; r++) H[i * n + j] += B[r * n + i] * B[r * n + j];
+    H[i * n + i] += 0.01;
+  }
+  return { H, g: Float64Array.from({ length: n }, () => 4 * (random() - 0.5)) };
+}
+
 function objective(H: Float64Array, g: Float64Array, x: ArrayLike<number>, n: number): number {
   let f = 0;
   for (let i = 0; i < n; i++) {
@@ -151,14 +162,7 @@ describe('dual active-set QP (Goldfarb–Idnani)', () => {
     fc.assert(
       fc.property(fc.integer({ min: 2, max: 12 }), fc.integer({ min: 1, max: 60 }), fc.integer(), (n, m, seed) => {
         const random = rng(seed);
-        // H = BᵀB + 0.01 I with B (n+2)×n, g and A Gaussian-ish.
-        const B = Array.from({ length: (n + 2) * n }, () => random() - 0.5);
-        const H = new Float64Array(n * n);
-        for (let i = 0; i < n; i++) {
-          for (let j = 0; j < n; j++) for (let r = 0; r < n + 2; r++) H[i * n + j] += B[r * n + i] * B[r * n + j];
-          H[i * n + i] += 0.01;
-        }
-        const g = Float64Array.from({ length: n }, () => 4 * (random() - 0.5));
+        const { H, g } = randomProblem(random, n);
         // Rows with a positive first entry, like Y₀ > 0 in the lighting problem: the feasible cone
         // has an interior (e₀ is strictly feasible), as there (a constant light is positive).
         const A = Float64Array.from({ length: m * n }, (_, i) => (i % n === 0 ? 0.2 + random() : random() - 0.5));
@@ -179,13 +183,7 @@ describe('dual active-set QP (Goldfarb–Idnani)', () => {
     fc.assert(
       fc.property(fc.integer({ min: 2, max: 12 }), fc.integer({ min: 1, max: 60 }), fc.integer(), (n, m, seed) => {
         const random = rng(seed);
-        const B = Array.from({ length: (n + 2) * n }, () => random() - 0.5);
-        const H = new Float64Array(n * n);
-        for (let i = 0; i < n; i++) {
-          for (let j = 0; j < n; j++) for (let r = 0; r < n + 2; r++) H[i * n + j] += B[r * n + i] * B[r * n + j];
-          H[i * n + i] += 0.01;
-        }
-        const g = Float64Array.from({ length: n }, () => 4 * (random() - 0.5));
+        const { H, g } = randomProblem(random, n);
         const A = Float64Array.from({ length: m * n }, () => random() - 0.5);
         // Bounds below zero: x = 0 is strictly feasible (quadprog needs an interior), and they often bind.
         const lower = Float64Array.from({ length: m }, () => -0.02 - random());
@@ -225,13 +223,7 @@ describe('dual active-set QP (Goldfarb–Idnani)', () => {
     fc.assert(
       fc.property(fc.integer({ min: 1, max: 12 }), fc.integer({ min: 1, max: 60 }), fc.integer(), (n, m, seed) => {
         const random = rng(seed);
-        const B = Array.from({ length: (n + 2) * n }, () => random() - 0.5);
-        const H = new Float64Array(n * n);
-        for (let i = 0; i < n; i++) {
-          for (let j = 0; j < n; j++) for (let r = 0; r < n + 2; r++) H[i * n + j] += B[r * n + i] * B[r * n + j];
-          H[i * n + i] += 0.01;
-        }
-        const g = Float64Array.from({ length: n }, () => 4 * (random() - 0.5));
+        const { H, g } = randomProblem(random, n);
         const A = Float64Array.from({ length: m * n }, () => random() - 0.5);
         const s = solveQP(H, g, A, m, n);
         expect(s.converged).toBe(true);
