@@ -53,6 +53,27 @@ describe('a captured HDRI as the base', () => {
     expect(errors).toEqual([]);
   });
 
+  test('Environment strength scales the base: at 0.5 the export is the HDRI halved, value for value; Undo restores it', async () => {
+    const strength = page.getByLabel('Environment strength', { exact: true });
+    await strength.fill('0.5');
+    await strength.dispatchEvent('change');
+    await page.waitForFunction(() => /at strength 0\.5/.test(document.querySelector('[role=status]')?.textContent ?? ''));
+    const { files } = await exportEnvironment(page);
+    const halved = decodeRGBE(files['environment.hdr'], 'environment.hdr');
+    const base = decodeRGBE(new Uint8Array(studio), HDRI);
+    let worst = 0;
+    for (let k = 0; k < base.data.length; k++) worst = Math.max(worst, Math.abs(halved.data[k] - 0.5 * base.data[k]));
+    expect(worst, 'RGBE halves exactly (the exponent, not the mantissa)').toBe(0);
+    await strength.fill('-2');
+    await strength.dispatchEvent('change');
+    expect(await statusText(page)).toBe('Environment strength takes a number ≥ 0: it is back to 0.5.');
+    await page.getByRole('button', { name: 'Undo' }).click();
+    await page.waitForFunction(() => (document.querySelector('#environment-strength') as HTMLInputElement).value === '1');
+    const again = decodeRGBE((await exportEnvironment(page)).files['environment.hdr'], 'environment.hdr');
+    expect(Buffer.compare(Buffer.from(again.data.buffer), Buffer.from(base.data.buffer))).toBe(0);
+    expect(errors).toEqual([]);
+  });
+
   test('a stroke paints a correction: the painted place shows the paint, the export is base × gain', async () => {
     // The diffuse paint alone (kₛ = 0): the studio's softboxes would add their highlight on top.
     await pickColor(page, 'Specular color', '#000000');

@@ -1,6 +1,7 @@
 // A captured HDRI as the design's base light (README, "A captured HDRI as the base"): Open
 // environment reads a lat-long .hdr or .exr and makes it the light strokes correct (one undo
-// step, session `environment`); Remove environment paints from no base again. The readout says
+// step, session `environment`); Environment strength scales it (the map read again at the new
+// strength, one undo step); Remove environment paints from no base again. The readout says
 // what is open, or that the design names a map not opened here yet. A file that cannot be read,
 // or is not a lat-long, changes nothing and says why.
 
@@ -13,7 +14,7 @@ import type { StatusBar } from './ui/StatusBar.ts';
 
 export interface CapturedEnvironmentHost {
   readonly status: StatusBar;
-  readonly controls: Pick<Controls, 'openEnvironment' | 'removeEnvironment' | 'environmentFile' | 'environmentReadout'>;
+  readonly controls: Pick<Controls, 'openEnvironment' | 'removeEnvironment' | 'environmentFile' | 'environmentReadout' | 'environmentStrength'>;
   state(): DesignState | null;
   commit(edit: DesignEdit): Promise<void>;
 }
@@ -50,6 +51,34 @@ export class CapturedEnvironment {
       if (file) void this.open(file);
     });
     ui.removeEnvironment.addEventListener('click', () => void this.remove());
+    ui.environmentStrength.addEventListener('change', () => void this.setStrength());
+  }
+
+  /** Environment strength: the open map read again at the typed strength; a bad value says why and is put back. */
+  private async setStrength(): Promise<void> {
+    const { host } = this;
+    const field = host.controls.environmentStrength;
+    const current = host.state();
+    const open = current?.environment;
+    const was = current?.session.environment?.strength ?? 1;
+    const strength = Number(field.value);
+    if (!current || !open?.file) return;
+    if (field.value.trim() === '' || !Number.isFinite(strength) || strength < 0) {
+      field.setAttribute('aria-invalid', 'true');
+      host.status.error(`Environment strength takes a number ≥ 0: it is back to ${was}.`);
+      field.value = String(was);
+      return;
+    }
+    field.removeAttribute('aria-invalid');
+    if (strength === was) return;
+    const { name, bytes } = open.file;
+    try {
+      const environment = await decodeEnvironmentFile(new File([bytes.slice()], name), strength, (step) => host.status.show(`Reading ${name}: ${step}…`, 'busy'));
+      await host.commit({ kind: 'environment', environment: { ...environment, ref: open.ref }, strength });
+      host.status.show(`Environment ${open.ref} at strength ${strength}.`);
+    } catch (error) {
+      host.status.error(`Could not change the environment's strength: ${(error as Error).message}.`);
+    }
   }
 
   /** Reads `file` as the base light, at the session's strength when it is the map the design names. */
@@ -85,6 +114,9 @@ export class CapturedEnvironment {
     const ui = this.host.controls;
     const open = state.environment, named = state.session.environment;
     ui.removeEnvironment.disabled = !open && !named;
+    ui.environmentStrength.disabled = !open;
+    ui.environmentStrength.value = String(named?.strength ?? 1);
+    ui.environmentStrength.removeAttribute('aria-invalid');
     ui.environmentReadout.textContent = open
       ? `${open.ref}: ${open.base.image.width} × ${open.base.image.height}, strength ${named?.strength ?? 1}`
       : named ? `The design's environment, ${baseName(named.image)}, is not open here: Open environment to light it.` : '';

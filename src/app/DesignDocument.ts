@@ -30,8 +30,8 @@ export type DesignEdit =
   | { kind: 'specularFaceSize'; faceSize: number }
   /** A photograph behind the model (null: none), at `exposure` EV (session `background`). */
   | { kind: 'background'; plate: LoadedPlate | null; exposure: number }
-  /** A captured environment as the base light (null: none; session `environment`). */
-  | { kind: 'environment'; environment: LoadedEnvironment | null }
+  /** A captured environment as the base light (null: none; session `environment`), read at `strength` (default: the session's, or 1). */
+  | { kind: 'environment'; environment: LoadedEnvironment | null; strength?: number }
   /** The shadow catcher's ground: on or off, its height and tilt (session `ground`). */
   | { kind: 'ground'; ground: GroundSettings }
   /** Another model, or a session opened from a file: the whole state at once. */
@@ -136,7 +136,7 @@ export function applyEdit(state: DesignState, edit: DesignEdit): DesignState {
       }
       next.environment = environment;
       const kept = session.environment?.image === environment.ref ? session.environment : { strength: 1 };
-      next.session.environment = { ...kept, image: environment.ref };
+      next.session.environment = { ...kept, image: environment.ref, ...(edit.strength === undefined ? {} : { strength: edit.strength }) };
       return next;
     }
     case 'ground': {

@@ -29,7 +29,7 @@ const HEIGHT_RANGE = 0.5;
 /** Ground height's steps a diagonal. */
 const HEIGHT_STEPS = 400;
 
-export const NO_GROUND: GroundSettings = { shadowCatcher: false, height: 0, pitch: 0, roll: 0 };
+const NO_GROUND: GroundSettings = { shadowCatcher: false, height: 0, pitch: 0, roll: 0 };
 
 export interface ShadowCatchingHost {
   readonly status: StatusBar;

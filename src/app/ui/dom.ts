@@ -66,6 +66,7 @@ export function findControls() {
     openEnvironment: byId('open-environment', HTMLButtonElement),
     removeEnvironment: byId('remove-environment', HTMLButtonElement),
     environmentReadout: byId('environment-readout', HTMLParagraphElement),
+    environmentStrength: byId('environment-strength', HTMLInputElement),
     dropChoice: byId('drop-choice', HTMLDialogElement),
     dropChoiceTitle: byId('drop-choice-title', HTMLHeadingElement),
     dropAsEnvironment: byId('drop-as-environment', HTMLButtonElement),

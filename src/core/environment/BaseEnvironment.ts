@@ -58,6 +58,8 @@ export function baseEnvironment(map: RGBImage, strength: number, name: string): 
   if (strength !== 1) {
     pixels = new Float32Array(data.length);
     for (let k = 0; k < data.length; k++) pixels[k] = data[k] * strength;
+  } else if (data.buffer.byteLength > data.byteLength) {
+    pixels = data.slice(); // (pixels packed into a larger buffer, as the EXR reader leaves them: 3 floats kept a pixel)
   }
   const image: RGBImage = { width, height, data: pixels };
   const factor = Math.max(1, Math.ceil(width / PROJECTION_WIDTH));
