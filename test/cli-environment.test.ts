@@ -119,12 +119,13 @@ describe('a captured HDRI as the base', () => {
     checkNonNegative(r.out, 'dark');
   });
 
-  it('a specular stroke on the base: from its eye the highlight is the paint, over the base\'s own highlight and diffuse', () => {
+  it.each([true, false])('a specular stroke on the base (coupled: %s): from its eye the highlight is the paint, over the base\'s own highlight and diffuse', (coupled) => {
     const eye = [0, 2, 4];
     const shine = { specular: [0.5, 0.5, 0.5], shininess: 50 };
     const material = { albedo: ALBEDO, ...shine };
-    const shade = (name: string, strokes: unknown[]) => {
-      const r = solve(name, strokes, { material });
+    const shade = (stem: string, strokes: unknown[]) => {
+      const name = `${stem}-${coupled}`;
+      const r = solve(name, strokes, { material, solver: { bands: BANDS, nonNegative: true, adaptive: false, coupled } });
       expect(r.status, r.stderr).toBe(0);
       const view = join(dir, `${name}-view.json`);
       const shaded = run(['shade', r.path, '--eye', eye.join(','), '--out', view]);

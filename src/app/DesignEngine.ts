@@ -433,6 +433,7 @@ export class DesignEngine extends Emitter<DesignEngineEvents> {
     const base = state.environment?.base ?? null;
     if (!this.design || this.design.base === base) return false;
     this.design.setBase(base);
+    this.specular.base = base;
     this.coupled.reset();
     return true;
   }

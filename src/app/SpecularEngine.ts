@@ -4,6 +4,8 @@
 // result (a cube of lights and its source list) goes to the viewport, which prefilters it on the
 // GPU (render/SpecularCubeTexture.ts). DOM-free.
 
+import type { BaseEnvironment } from '../core/environment/BaseEnvironment.ts';
+import { baseCoupling, baseSpecularSources } from '../core/environment/baseHighlight.ts';
 import type { Material, Session, SolverSettings, Stroke } from '../core/formats/Session.ts';
 import type { Quaternion } from '../core/math/geometry.ts';
 import type { DiffuseDesign } from '../core/design/DiffuseDesign.ts';
@@ -39,6 +41,8 @@ export class SpecularEngine {
   lighting: SpecularLighting | null = null;
   /** Whether the last solve was a live one (stopped early). */
   unsettled = false;
+  /** A base environment the lights' own solve paints over (uncoupled; the coupled solve sees it through the diffuse design). */
+  base: BaseEnvironment | null = null;
 
   /**
    * The design for `mesh` with the session's material and cube size; returns true when it was
@@ -104,7 +108,10 @@ export class SpecularEngine {
     if (!this.design) return null;
     const started = performance.now();
     const live = options.live === true && !options.exact;
-    const lighting = this.design.solve(rotation, live ? { live: true } : { warmStart: !options.exact });
+    const base = this.base;
+    const couple = base && this.material ? { couple: baseCoupling(base, this.material) } : {};
+    let lighting = this.design.solve(rotation, live ? { live: true, ...couple } : { warmStart: !options.exact, ...couple });
+    if (base && this.material) lighting = { ...lighting, base: baseSpecularSources(base, this.material) };
     this.unsettled = live;
     this.lighting = lighting;
     const milliseconds = this.pendingMs + performance.now() - started;

@@ -15,6 +15,7 @@ import { visibleStrokes } from '../core/strokes/strokeVisibility.ts';
 import { CoupledSolver } from '../core/design/coupledSolve.ts';
 import { isCoupled } from '../core/formats/Session.ts';
 import { CliError } from './CliError.ts';
+import { baseCoupling, baseSpecularSources } from '../core/environment/baseHighlight.ts';
 import { note, stderrProgress } from './progress.ts';
 import type { DesignInput } from './loadInput.ts';
 
@@ -73,12 +74,20 @@ function reportSpecular(input: DesignInput, specular: SpecularLighting): void {
     `from the painting eyes the highlights are within ${fit.maxError.toPrecision(3)} (rms ${fit.rmsError.toPrecision(3)}) of the painted colours${unseen}`);
 }
 
+/** The lights' own solve (uncoupled): over a base environment, for what its highlight leaves to paint. */
+function solveLightsOverBase(lights: SpecularDesign, input: DesignInput): SpecularLighting {
+  const { session, base } = input;
+  if (!base) return lights.solve(session.rotation);
+  const material = materialOf(session, input.sessionPath).specular;
+  return { ...lights.solve(session.rotation, { couple: baseCoupling(base, material) }), base: baseSpecularSources(base, material) };
+}
+
 export async function runDesign(input: DesignInput): Promise<DesignResult> {
   const { session, mesh } = input;
   const lights = specularDesign(input);
   const coupled = isCoupled(session.solver);
   // Uncoupled, the lights do not depend on the diffuse solve: solved (and reported) before the transfer.
-  const uncoupledSpecular = coupled ? null : lights.solve(session.rotation);
+  const uncoupledSpecular = coupled ? null : solveLightsOverBase(lights, input);
   if (uncoupledSpecular) reportSpecular(input, uncoupledSpecular);
   const bands = session.solver.bands;
   const { samples, shadows } = session.transfer;
