@@ -1,8 +1,12 @@
 // Journey 7 (a captured HDRI as the base): Open environment lights the model by the studio HDRI at
 // once; Export environment writes the base itself, at its own 1024 × 512, while nothing is
 // painted; a stroke then paints a correction the model shows, and the export is base × gain
-// beside correction.exr; Remove environment and Undo; a map that is not a lat-long is refused.
-import { readFileSync } from 'node:fs';
+// beside correction.exr; Remove environment and Undo; a map that is not a lat-long is refused; the
+// saved session solved by the command line gives the app's export.
+import { spawnSync } from 'node:child_process';
+import { copyFileSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
 import { describe, expect, test } from 'vitest';
 import type { Page } from 'playwright-core';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
@@ -152,6 +156,31 @@ describe('a captured HDRI as the base', () => {
     await drop();
     await page.getByRole('button', { name: 'Environment', exact: true }).click();
     await page.waitForFunction(() => document.querySelector('#environment-readout')?.textContent?.startsWith('park.hdr: 1024 × 512'));
+    expect(errors).toEqual([]);
+  });
+
+  test('the app and the command line agree: the saved session, solved by illumbrush, exports the app\'s corrected environment', async () => {
+    const app = decodeRGBE((await exportEnvironment(page)).files['environment.hdr'], 'environment.hdr');
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Save session' }).click()]);
+    const dir = mkdtempSync(join(tmpdir(), 'ib-env-agree-'));
+    try {
+      const sessionPath = join(dir, 'design.ibsession.json');
+      copyFileSync((await download.path())!, sessionPath);
+      writeFileSync(join(dir, 'park.hdr'), readFileSync(fixturePath('hdri/rooitou_park_1k.hdr')));
+      const run = spawnSync(resolve('bin/illumbrush'), ['solve', sessionPath, '--out', join(dir, 'out')], { encoding: 'utf8', timeout: 120_000 });
+      expect(run.status, run.stderr).toBe(0);
+      const cli = decodeRGBE(new Uint8Array(readFileSync(join(dir, 'out', 'environment.hdr'))), 'environment.hdr');
+      expect([cli.width, cli.height]).toEqual([app.width, app.height]);
+      let worst = 0, peak = 0;
+      for (let k = 0; k < app.data.length; k++) { worst = Math.max(worst, Math.abs(cli.data[k] - app.data[k]) / Math.max(app.data[k], 1e-3)); peak = Math.max(peak, app.data[k]); }
+      console.log(`app vs illumbrush solve on the saved session: environment.hdr within ${(100 * worst).toFixed(2)} % a value (peak ${peak.toFixed(0)})`);
+      expect(worst).toBeLessThan(0.02); // (RGBE keeps 8 bits of mantissa: one step is 0.4–0.8 %)
+      // …and it is a corrected map, not the park as captured (the stroke is still in the design).
+      const park = decodeRGBE(new Uint8Array(readFileSync(fixturePath('hdri/rooitou_park_1k.hdr'))), 'park.hdr');
+      expect(app.data.filter((v, k) => Math.abs(v - park.data[k]) > 0.01 * park.data[k] + 1e-4).length / app.data.length).toBeGreaterThan(0.1);
+    } finally {
+      rmSync(dir, { recursive: true, force: true });
+    }
     expect(errors).toEqual([]);
   });
 });
