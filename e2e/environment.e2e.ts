@@ -12,6 +12,9 @@ import type { Page } from 'playwright-core';
 import { fixturePath } from '../test/fixtures/fixturePath.ts';
 import { decodeRGBE } from '../src/core/formats/rgbe.ts';
 import { srgbToLinear } from '../src/core/color/colorPick.ts';
+import { latLongDirection } from '../src/core/sh/latlong.ts';
+import { sampleLatLong } from '../src/core/specular/cubeLatLong.ts';
+import { rotateVector } from '../src/core/rotation/quaternion.ts';
 import {
   channelDistance, cornerSquare, drag, exportEnvironment, frames, line, modelBox, pickColor, pixelsAt, screenshot, solveCount, statusText, viewportGrid,
   waitForComputedTransfer, waitForSolves, withApp,
@@ -54,6 +57,39 @@ describe('a captured HDRI as the base', () => {
     const base = decodeRGBE(new Uint8Array(studio), HDRI);
     expect([exported.width, exported.height]).toEqual([1024, 512]);
     expect(Buffer.compare(Buffer.from(exported.data.buffer), Buffer.from(base.data.buffer)), 'the base, bit for bit').toBe(0);
+    expect(errors).toEqual([]);
+  });
+
+  test('Rotate lighting turns the base with the design: at Yaw 90° the export is the HDRI turned, and the model is lit from there', async () => {
+    const before = await pixelsAt(page, points);
+    const yaw = page.getByRole('spinbutton', { name: 'Yaw', exact: true });
+    await yaw.fill('90');
+    await yaw.press('Enter');
+    await frames(page, 4);
+    const turned = await pixelsAt(page, points);
+    expect(Math.max(...turned.map((p, k) => channelDistance(p, before[k]))), 'the model sees the HDRI from elsewhere').toBeGreaterThan(10);
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'Save session' }).click()]);
+    const q = JSON.parse(readFileSync((await download.path())!, 'utf8')).rotation as [number, number, number, number];
+    const exported = decodeRGBE((await exportEnvironment(page)).files['environment.hdr'], 'environment.hdr');
+    const base = decodeRGBE(new Uint8Array(studio), HDRI);
+    // Texel ω of the export reads the base along R⁻¹ω (docs/contract.md: the rotation turns the light).
+    let worst = 0, checked = 0;
+    const d = [0, 0, 0], r = [0, 0, 0], expected = [0, 0, 0];
+    for (let j = 20; j < exported.height - 20; j += 37) {
+      for (let i = 0; i < exported.width; i += 53) {
+        latLongDirection(i, j, exported.width, exported.height, d);
+        rotateVector(q, d[0], d[1], d[2], r, true);
+        sampleLatLong(base.data, base.width, base.height, r[0], r[1], r[2], expected);
+        const p = 3 * (j * exported.width + i);
+        for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(exported.data[p + c] - expected[c]) / (expected[c] + 1e-3));
+        checked++;
+      }
+    }
+    console.log(`base turned by Yaw 90°: ${checked} texels within ${(100 * worst).toFixed(2)} % of the HDRI read at R⁻¹ω`);
+    expect(worst).toBeLessThan(0.01); // (RGBE rounding)
+    await page.getByRole('button', { name: 'Reset rotation' }).click();
+    await frames(page, 4);
+    expect(await pixelsAt(page, points)).toEqual(before);
     expect(errors).toEqual([]);
   });
 
@@ -107,7 +143,7 @@ describe('a captured HDRI as the base', () => {
     expect(errors).toEqual([]);
   });
 
-  test('Remove environment, Undo brings it back; a map that is not a lat-long is refused by name', async () => {
+  test('Remove environment, Undo brings it back; a map that is not a lat-long, or a cut one, is refused by name', async () => {
     await page.getByRole('button', { name: 'Remove environment' }).click();
     await page.waitForFunction(() => document.querySelector('#environment-readout')?.textContent === '');
     await page.getByRole('button', { name: 'Undo' }).click();
@@ -116,6 +152,8 @@ describe('a captured HDRI as the base', () => {
     await openEnvironment('strip.hdr', Buffer.concat([Buffer.from(header), Buffer.alloc(4 * 12 * 4, 128)]));
     await page.waitForFunction(() => /Could not open the environment/.test(document.querySelector('[role=status]')?.textContent ?? ''));
     expect(await statusText(page)).toBe('Could not open the environment: strip.hdr: is 12 × 4: a lat-long environment is twice as wide as it is high. The design is unchanged.');
+    await openEnvironment('cut.hdr', studio.subarray(0, 5000));
+    await page.waitForFunction(() => /Could not open the environment: cut\.hdr: /.test(document.querySelector('[role=status]')?.textContent ?? ''));
     expect(await page.locator('#environment-readout').textContent()).toMatch(new RegExp(`^${HDRI.replace(/\./g, '\\.')}`));
     expect(errors).toEqual([]);
   });
