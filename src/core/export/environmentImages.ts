@@ -125,14 +125,15 @@ function baseAlong(base: Base, directions: Float64Array, gained = true): Float32
   return out;
 }
 
-/** The gain is read from a lat-long grid this wide at most (bilinear between): it has ≤ 8 bands, a 22° half-wavelength. */
+/** The gain is read from a lat-long grid this wide at most (bilinear between): it has ≤ 8 bands. */
 const GAIN_GRID_WIDTH = 512;
 
 /**
  * The base times the gain as a W × W/2 lat-long (world frame): the map itself at its own width and
  * no rotation, else read at R⁻¹ω; the gain evaluated on a grid of at most GAIN_GRID_WIDTH (at R⁻¹
- * of its directions) and read bilinearly — an 8-band function varies by < 1e-4 of its range
- * between 0.7° grid points — so a 4k export costs a bilinear lookup a texel, not an SH sum.
+ * of its directions) and read bilinearly — between 0.7° grid points an 8-band function departs
+ * from its chord by h²·l²/8 ≈ 1e-3 of its amplitude — so a 4k export costs a bilinear lookup a
+ * texel, not an SH sum.
  * `gained` false: the base alone.
  */
 function baseLatLong(base: Base, width: number, gained = true): Float32Array {
