@@ -7,6 +7,7 @@
 import type { Vec3 } from '../core/math/geometry.ts';
 import { shadingFile } from '../core/formats/outputFiles.ts';
 import { specularRadianceFromSources } from '../core/specular/specularShading.ts';
+import { joinSources } from '../core/specular/specularSources.ts';
 import { loadDesignInput } from './loadInput.ts';
 import { checkSupported, runDesign } from './designPipeline.ts';
 import { jsonText, writeOutputFile } from './writeOutput.ts';
@@ -16,7 +17,9 @@ export async function shadeCommand(sessionPath: string, eye: Vec3, outFile: stri
   const input = await loadDesignInput(sessionPath);
   checkSupported(input);
   const { radiance: diffuse, specular } = await runDesign(input);
-  const radiance = specularRadianceFromSources(input.mesh, specular.sources, specular.material, eye, specular.rotation, specular.glossy, specular.base);
+  // (a base environment's sources are summed with the lights', as the viewport's prefilter sums them)
+  const sources = specular.base ? joinSources(specular.sources, specular.base) : specular.sources;
+  const radiance = specularRadianceFromSources(input.mesh, sources, specular.material, eye, specular.rotation, specular.glossy);
   for (let k = 0; k < radiance.length; k++) radiance[k] += diffuse[k];
   await writeOutputFile(outFile, jsonText(shadingFile(eye, radiance)));
   note(`wrote ${outFile} (${radiance.length / 3} vertices)`);

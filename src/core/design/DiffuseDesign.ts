@@ -268,6 +268,6 @@ export class DiffuseDesign {
 }
 
 /** The base's SH light at `bands` bands (its first bands² coefficients). */
-export function baseLighting(base: BaseEnvironment, bands: number): DesignLighting {
+function baseLighting(base: BaseEnvironment, bands: number): DesignLighting {
   return { bands, coefficients: base.sh.slice(0, 3 * bands * bands) };
 }

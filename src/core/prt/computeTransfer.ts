@@ -19,6 +19,7 @@
 
 import type { TriangleMesh } from '../mesh/TriangleMesh.ts';
 import { buildBvh4 } from './buildBvh.ts';
+import { boundsDiagonal, meshBounds } from '../mesh/meshBounds.ts';
 import { OcclusionKernel, type OcclusionQuery } from './occlusion.ts';
 import { SHAccumulator } from './shAccumulate.ts';
 import { cosineHemisphereDirections, hammersleySet, vertexRotation, type HammersleySet } from './hemisphereSampling.ts';
@@ -48,15 +49,7 @@ function validateMesh(mesh: TriangleMesh): void {
 
 export function createTransferContext(mesh: TriangleMesh): TransferContext {
   validateMesh(mesh);
-  const p = mesh.positions;
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
-  for (let i = 0; i < p.length; i += 3) {
-    if (p[i] < x0) x0 = p[i]; if (p[i] > x1) x1 = p[i];
-    if (p[i + 1] < y0) y0 = p[i + 1]; if (p[i + 1] > y1) y1 = p[i + 1];
-    if (p[i + 2] < z0) z0 = p[i + 2]; if (p[i + 2] > z1) z1 = p[i + 2];
-  }
-  const diagonal = p.length > 0 ? Math.hypot(x1 - x0, y1 - y0, z1 - z0) : 0;
-  return { mesh, originOffset: ORIGIN_OFFSET * diagonal, kernel: undefined };
+  return { mesh, originOffset: ORIGIN_OFFSET * boundsDiagonal(meshBounds(mesh)), kernel: undefined };
 }
 
 /** The occlusion kernel of a context, building its hierarchy on first use. */

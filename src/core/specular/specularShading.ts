@@ -55,15 +55,13 @@ export function pointMirror(px: number, py: number, pz: number, nx: number, ny: 
 
 /**
  * V·3 specular radiance towards `eye` from a source list (see the header), plus the lobe's view of
- * an SH part when `glossy` is given (SpecularLighting.glossy, design frame), plus a base
- * environment's sources when `base` is (SpecularLighting.base).
+ * an SH part when `glossy` is given (SpecularLighting.glossy, design frame).
  */
 export function specularRadianceFromSources(mesh: TriangleMesh, sources: SpecularSources, material: SpecularMaterial, eye: Vec3,
-  rotation: QuaternionLike = IDENTITY_QUATERNION, glossy?: GlossySH, base?: SpecularSources): Float32Array {
+  rotation: QuaternionLike = IDENTITY_QUATERNION, glossy?: GlossySH): Float32Array {
   const count = mesh.positions.length / 3;
   const out = new Float32Array(3 * count);
-  if (sources.count === 0 && !glossy && !base) return out;
-  const fromBase = new Float64Array(3);
+  if (sources.count === 0 && !glossy) return out;
   const y = glossy ? new Float64Array(glossy.bands * glossy.bands) : null;
   const kernel = lobeKernel(material);
   const viewScale = viewScaleFunction(material);
@@ -76,10 +74,6 @@ export function specularRadianceFromSources(mesh: TriangleMesh, sources: Specula
     if (mu === 0) continue;
     prefilteredRadiance(sources, kernel, r[0], r[1], r[2], radiance);
     if (glossy && y) addGlossy(glossy, r[0], r[1], r[2], radiance, y);
-    if (base) {
-      prefilteredRadiance(base, kernel, r[0], r[1], r[2], fromBase);
-      for (let c = 0; c < 3; c++) radiance[c] += fromBase[c];
-    }
     const g = viewScale(mu);
     out[3 * v] = ks[0] * g * radiance[0];
     out[3 * v + 1] = ks[1] * g * radiance[1];
